@@ -28,7 +28,7 @@ fn render_state() -> Option<egui_wgpu::RenderState> {
 }
 
 fn options() -> AppOptions {
-    AppOptions { recent: Some(Recent::in_memory()), ..AppOptions::default() }
+    AppOptions { recent: Some(Recent::in_memory()), painted_background: true, ..AppOptions::default() }
 }
 
 /// The app on `doc` in a harness of `size`, with the GPU renderer.
@@ -270,6 +270,15 @@ fn the_window_matches_its_snapshot() {
     // Select a target so its move handles show in the view.
     h.get_all_by_label("·").next().expect("a target row").click();
     h.run_steps(3);
+    // The view draws drafts while it changes; the snapshot is of the settled view.
+    for _ in 0..120 {
+        if h.state().view_settled() {
+            break;
+        }
+        h.step();
+    }
+    assert!(h.state().view_settled(), "the view never settled");
+    h.run_steps(1);
     h.snapshot_options("app_window_p1", &SnapshotOptions::new().threshold(1.0).max_failed_pixels(6000));
 }
 

@@ -16,6 +16,7 @@ pub mod document;
 pub mod fields;
 pub mod file_dialog;
 pub mod frame_stats;
+pub mod style;
 pub mod gizmo;
 pub mod panels;
 pub mod pick;
@@ -211,6 +212,9 @@ pub struct AppOptions {
     pub window_size: Option<[f32; 2]>,
     /// The recent-files list (`None`: the user's, in the config folder).
     pub recent: Option<Recent>,
+    /// Paint the panels' background instead of relying on the window being cleared to
+    /// the panel colour (for hosts that clear to something else, like egui_kittest).
+    pub painted_background: bool,
 }
 
 /// The run in progress.
@@ -313,6 +317,11 @@ impl TaktApp {
         app
     }
 
+    /// Whether the 3D view was last drawn at full quality (not a draft while it moves).
+    pub fn view_settled(&self) -> bool {
+        !self.viewport.reduced()
+    }
+
     /// The document.
     pub fn document(&self) -> &Document {
         &self.doc
@@ -366,20 +375,38 @@ impl TaktApp {
         self.cmds.push(c);
     }
 
+    /// The frame of the side, top and bottom panels. Their background is the window's
+    /// clear colour unless [`AppOptions::painted_background`]: a CPU renderer pays for
+    /// every filled pixel (a full-window fill costs about 50 ms on lavapipe at
+    /// 1600 × 1000), while clearing is nearly free.
+    fn panel_frame(&self, style: &egui::Style) -> egui::Frame {
+        let frame = egui::Frame::side_top_panel(style);
+        if self.opts.painted_background {
+            frame
+        } else {
+            frame.fill(Color32::TRANSPARENT)
+        }
+    }
+
     /// Draws the whole window into `ui` and handles everything of this frame.
     pub fn show(&mut self, ui: &mut Ui) {
         let t0 = Instant::now();
         let ctx = ui.ctx().clone();
         let state_before = self.doc.state();
         self.frames += 1;
+        if self.frames == 1 {
+            let cpu = self.viewport.cpu_renderer;
+            ctx.all_styles_mut(|s| style::for_renderer(s, cpu));
+        }
         self.poll_worker();
         self.refresh_checks();
         self.shortcuts(&ctx);
-        egui::Panel::top("menu").show(ui, |ui| self.top_bar(ui));
-        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
-        egui::Panel::left("editor").resizable(true).default_size(580.0).size_range(320.0..=900.0).show(ui, |ui| self.editor(ui));
-        egui::Panel::right("results").resizable(true).default_size(340.0).size_range(240.0..=700.0).show(ui, |ui| self.results(ui));
-        egui::Panel::bottom("timeline").resizable(true).default_size(260.0).size_range(120.0..=700.0).show(ui, |ui| self.bottom(ui));
+        let frame = self.panel_frame(ui.style());
+        egui::Panel::top("menu").frame(frame).show(ui, |ui| self.top_bar(ui));
+        egui::Panel::bottom("status").frame(frame).show(ui, |ui| self.status_bar(ui));
+        egui::Panel::left("editor").frame(frame).resizable(true).default_size(580.0).size_range(320.0..=900.0).show(ui, |ui| self.editor(ui));
+        egui::Panel::right("results").frame(frame).resizable(true).default_size(340.0).size_range(240.0..=700.0).show(ui, |ui| self.results(ui));
+        egui::Panel::bottom("timeline").frame(frame).resizable(true).default_size(260.0).size_range(120.0..=700.0).show(ui, |ui| self.bottom(ui));
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view(ui));
         self.dialogs(&ctx);
         self.run_commands(&ctx);
@@ -562,7 +589,7 @@ impl TaktApp {
 
     fn screenshot(&mut self, ctx: &egui::Context) {
         let Some(path) = self.opts.screenshot.clone() else { return };
-        let busy = self.run.is_some() || (self.opts.run_on_start && self.frames < 3);
+        let busy = self.run.is_some() || (self.opts.run_on_start && self.frames < 3) || self.viewport.reduced();
         match &mut self.shot {
             Some(Shot::Waiting { frames }) => {
                 if busy {
@@ -1189,6 +1216,12 @@ fn save_png(img: &egui::ColorImage, path: &Path) -> Result<(), String> {
 }
 
 impl eframe::App for TaktApp {
+    /// The panels are not filled (see [`TaktApp::panel_frame`]): the window is cleared
+    /// to their colour.
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
         self.show(ui);
     }

@@ -26,6 +26,8 @@ pub fn convergence(ui: &mut Ui, samples: &[Sample], height: f32) {
         last.t
     ));
     Plot::new("convergence")
+        // On the panel colour: a filled plot area costs a CPU renderer more than it shows.
+        .show_background(false)
         .height(height)
         .legend(Legend::default())
         .x_axis_label("time (s)")
@@ -48,6 +50,10 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
         let mut motion = Vec::new();
         let mut process = Vec::new();
         let mut idle = Vec::new();
+        // Consecutive motions alternate between two shades instead of being outlined
+        // (outlines are thin feathered strips: costly on a CPU renderer, busy to read).
+        let shades = [base, base.gamma_multiply(0.72)];
+        let mut motions = 0;
         for s in &rt.spans {
             let len = s.end - s.start;
             if len <= 0.0 {
@@ -57,7 +63,8 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
             match s.activity {
                 Activity::Motion => {
                     let name = s.target.as_deref().map_or("to home".to_string(), |t| format!("to {t}"));
-                    motion.push(bar.name(format!("{} {name}", cell.robots[rt.robot].name)).fill(base).stroke(Stroke::new(0.5, Color32::BLACK)));
+                    motion.push(bar.name(format!("{} {name}", cell.robots[rt.robot].name)).fill(shades[motions % 2]).stroke(Stroke::NONE));
+                    motions += 1;
                 }
                 Activity::Process => process.push(bar.name(format!("{} at {}", cell.robots[rt.robot].name, s.target.as_deref().unwrap_or("?"))).fill(base.gamma_multiply(0.45)).stroke(Stroke::new(1.0, base))),
                 Activity::Idle => idle.push(bar.name(format!("{} idle", cell.robots[rt.robot].name)).fill(Color32::from_gray(70).gamma_multiply(0.5)).stroke(Stroke::NONE)),
@@ -71,6 +78,8 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
     let names: Vec<String> = cell.robots.iter().map(|r| r.name.clone()).collect();
     let slowest = solution.robots.iter().enumerate().max_by(|a, b| a.1.busy_time.total_cmp(&b.1.busy_time)).map(|(i, _)| i);
     let response = Plot::new("gantt")
+        // On the panel colour: a filled plot area costs a CPU renderer more than it shows.
+        .show_background(false)
         .height(height)
         .allow_drag(false)
         .allow_zoom(false)
@@ -134,6 +143,8 @@ pub fn roadmap(ui: &mut Ui, cell: &Cell, map: &RoadmapData, path: Option<&[crate
     let blue = Color32::from_rgb(70, 140, 255);
     let nodes: Vec<[f64; 2]> = map.nodes.iter().map(deg).collect();
     let response = Plot::new(("roadmap", map.robot))
+        // On the panel colour: a filled plot area costs a CPU renderer more than it shows.
+        .show_background(false)
         .height(height)
         .data_aspect(1.0)
         .x_axis_label(format!("J{} (deg)", a + 1))

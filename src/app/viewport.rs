@@ -145,6 +145,8 @@ pub struct Viewport {
     pending_fit: Option<ViewPreset>,
     /// Scene rebuilds so far (for the frame statistics).
     pub rebuilds: u64,
+    /// The last frame drew the view at reduced resolution (it was moving).
+    reduced: bool,
 }
 
 /// Seconds without change after which a CPU renderer draws the view at full resolution.
@@ -166,7 +168,14 @@ impl Viewport {
             scene: None,
             pending_fit: Some(ViewPreset::Iso),
             rebuilds: 0,
+            reduced: false,
         }
+    }
+
+    /// Whether the view was last drawn at reduced resolution (moving on a CPU renderer;
+    /// a full-resolution frame follows once it settles).
+    pub fn reduced(&self) -> bool {
+        self.reduced
     }
 
     /// Asks for a standard view of the whole scene on the next frame.
@@ -267,7 +276,8 @@ impl Viewport {
                 self.last_view = (view_key, now);
             }
             let moving = now - self.last_view.1 < SETTLE_S;
-            let scale = if self.cpu_renderer && moving {
+            self.reduced = self.cpu_renderer && moving;
+            let scale = if self.reduced {
                 // One more frame once it has settled, at full resolution.
                 ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(SETTLE_S));
                 0.5

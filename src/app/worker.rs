@@ -174,7 +174,7 @@ impl Worker {
         let handle = std::thread::Builder::new()
             .name("takt-solver".into())
             .spawn(move || {
-                let result = catch_unwind(AssertUnwindSafe(|| job(&outbox)));
+                let result = catch_unwind(AssertUnwindSafe(|| in_background(|| job(&outbox))));
                 let event = match result {
                     Ok(Ok(finished)) => Event::Finished(Box::new(finished)),
                     Ok(Err(message)) => Event::Failed(message),
@@ -275,6 +275,32 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         s.clone()
     } else {
         "unknown panic".to_string()
+    }
+}
+
+/// The nice value of the solver's threads: above the UI's 0, so on a machine whose cores
+/// the solver fills, the UI thread and a CPU renderer's threads still run at once.
+#[cfg(target_os = "linux")]
+const SOLVER_NICE: i32 = 10;
+
+/// Lowers the calling thread's scheduling priority to [`SOLVER_NICE`] (on Linux the
+/// nice value belongs to the thread; threads it spawns inherit it). Elsewhere a no-op.
+fn lower_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: setpriority only reads its integer arguments; `who = 0` with PRIO_PROCESS
+    // names the calling thread on Linux. A failure (not permitted) leaves it as it was.
+    unsafe {
+        libc::setpriority(libc::PRIO_PROCESS, 0, SOLVER_NICE);
+    }
+}
+
+/// Runs `job` at background priority: this thread and a rayon pool of its own (so the
+/// roadmap and IK work, which use rayon, run niced too; the global pool is the UI's).
+fn in_background<R: Send>(job: impl FnOnce() -> R + Send) -> R {
+    lower_priority();
+    match rayon::ThreadPoolBuilder::new().thread_name(|i| format!("takt-solver-{i}")).start_handler(|_| lower_priority()).build() {
+        Ok(pool) => pool.install(job),
+        Err(_) => job(),
     }
 }
 

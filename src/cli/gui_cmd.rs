@@ -55,6 +55,7 @@ pub fn run(a: GuiArgs) -> Result<(), CliError> {
         quit_after: a.quit_after,
         window_size: Some([size[0] as f32, size[1] as f32]),
         recent: None,
+        painted_background: false,
     };
     crate::app::run(doc, opts).map_err(|e| CliError::failed(format!("the desktop app could not open a window ({e}); {HEADLESS}")))
 }

@@ -43,6 +43,9 @@ pub struct RenderTarget {
     pub texture: wgpu::Texture,
     /// View of [`RenderTarget::texture`].
     pub view: wgpu::TextureView,
+    /// The same texels without sRGB decoding (the stored, encoded bytes), for copying
+    /// into non-sRGB targets.
+    raw_view: wgpu::TextureView,
     msaa: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
     /// Unique per target, so a [`Blit`] knows when to rebind.
@@ -53,6 +56,7 @@ impl RenderTarget {
     /// A target of `size` pixels (each at least 1) in `format` with `samples` MSAA.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32, size: [u32; 2]) -> RenderTarget {
         let size = [size[0].max(1), size[1].max(1)];
+        let raw_format = format.remove_srgb_suffix();
         let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("takt target"),
@@ -62,7 +66,7 @@ impl RenderTarget {
             dimension: wgpu::TextureDimension::D2,
             format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
+            view_formats: &[raw_format],
         });
         let msaa = (samples > 1).then(|| {
             device
@@ -91,9 +95,10 @@ impl RenderTarget {
             })
             .create_view(&Default::default());
         let view = texture.create_view(&Default::default());
+        let raw_view = texture.create_view(&wgpu::TextureViewDescriptor { format: Some(raw_format), ..Default::default() });
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         let id = NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        RenderTarget { size, samples, texture, view, msaa, depth, id }
+        RenderTarget { size, samples, texture, view, raw_view, msaa, depth, id }
     }
 }
 
@@ -427,11 +432,13 @@ impl Renderer {
 }
 
 /// Draws a [`RenderTarget`]'s texture over the current viewport of another pass (one
-/// fullscreen triangle), encoding to sRGB when that pass's target is not sRGB.
+/// fullscreen triangle), texel for texel; the bytes land unchanged whether or not
+/// that pass's target is sRGB.
 pub struct Blit {
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
+    /// Whether the pass's target encodes sRGB itself (then the source is read decoded).
+    srgb_target: bool,
     group: Option<(wgpu::BindGroup, u64)>,
 }
 
@@ -444,28 +451,19 @@ impl Blit {
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("takt blit"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
                 },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
+                count: None,
+            }],
         });
         let pipeline_layout =
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("takt blit"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
-        let entry = if target_format.is_srgb() { "fs_linear" } else { "fs_encode" };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("takt blit"),
             layout: Some(&pipeline_layout),
@@ -475,20 +473,14 @@ impl Blit {
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
-                entry_point: Some(entry),
+                entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState { format: target_format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
             }),
             multiview_mask: None,
             cache: None,
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("takt blit"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
-        Blit { pipeline, layout, sampler, group: None }
+        Blit { pipeline, layout, srgb_target: target_format.is_srgb(), group: None }
     }
 
     /// Binds `target` as the source (call after creating or resizing the target).
@@ -500,10 +492,10 @@ impl Blit {
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("takt blit"),
             layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&target.view) },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
-            ],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(if self.srgb_target { &target.view } else { &target.raw_view }),
+            }],
         });
         self.group = Some((group, id));
     }

@@ -102,7 +102,7 @@ fn robot_table(ui: &mut Ui, cell: &Cell, sol: &crate::solution::Solution) {
             ui.label(text(format!("{:.3}", r.busy_time)));
             ui.label(text(format!("{:.3}", (sol.cycle_time - r.busy_time).max(0.0))));
             let share = if sol.cycle_time > 0.0 { (r.busy_time / sol.cycle_time) as f32 } else { 0.0 };
-            ui.add(egui::ProgressBar::new(share).desired_width(60.0).fill(robot_color(i).gamma_multiply(0.8)));
+            ui.add(egui::ProgressBar::new(share).desired_width(60.0).corner_radius(ui.visuals().widgets.inactive.corner_radius).fill(robot_color(i).gamma_multiply(0.8)));
             ui.end_row();
         }
     });

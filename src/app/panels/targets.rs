@@ -60,6 +60,7 @@ pub fn show(ui: &mut Ui, doc: &mut Document, st: &mut UiState, unreachable: &[bo
             }
         }
         area.show_rows(ui, ROW, rows.len(), |ui, range| {
+            crate::app::style::bare_cells(ui);
             for &i in &rows[range] {
                 row(ui, doc, st, i, &robot_names, unreachable.get(i).copied().unwrap_or(false));
             }
