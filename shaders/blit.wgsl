@@ -1,9 +1,11 @@
 // Draws a rendered texture over the current viewport (the app's 3D view inside egui's
 // render pass). Texels are fetched, not filtered: the source is bound through a view
 // whose sRGB-ness matches the target's, so bytes arrive unchanged (no per-pixel sRGB
-// decode/encode, which a CPU renderer pays dearly for). A smaller source (half
-// resolution while the camera moves) is magnified by nearest texel.
+// decode/encode, which a CPU renderer pays dearly for). A smaller source (a draft at
+// half resolution while the view changes) is magnified with bilinear filtering of the
+// stored values by `fs_scale`.
 @group(0) @binding(0) var src: texture_2d<f32>;
+@group(0) @binding(1) var src_sampler: sampler;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -26,4 +28,9 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let size = vec2<i32>(textureDimensions(src));
     let texel = clamp(vec2<i32>(floor(in.uv * vec2<f32>(size))), vec2<i32>(0), size - vec2<i32>(1));
     return textureLoad(src, texel, 0);
+}
+
+@fragment
+fn fs_scale(in: VertexOut) -> @location(0) vec4<f32> {
+    return textureSample(src, src_sampler, in.uv);
 }

@@ -33,8 +33,13 @@ fn options() -> AppOptions {
 
 /// The app on `doc` in a harness of `size`, with the GPU renderer.
 fn harness(doc: Document, size: [f32; 2]) -> Option<Harness<'static, TaktApp>> {
+    harness_with(doc, size, options())
+}
+
+/// [`harness`] with other app options.
+fn harness_with(doc: Document, size: [f32; 2], opts: AppOptions) -> Option<Harness<'static, TaktApp>> {
     let rs = render_state()?;
-    let app = TaktApp::new(Some(&rs), doc, options());
+    let app = TaktApp::new(Some(&rs), doc, opts);
     let h = Harness::builder()
         .with_size(egui::vec2(size[0], size[1]))
         .with_pixels_per_point(1.0)
@@ -263,14 +268,8 @@ fn targets_can_be_added_duplicated_and_deleted() {
     assert!(!h.state().document().is_dirty());
 }
 
-#[test]
-fn the_window_matches_its_snapshot() {
-    let Some(mut h) = harness(demo("p1"), [1400.0, 860.0]) else { return };
-    h.run_steps(3);
-    // Select a target so its move handles show in the view.
-    h.get_all_by_label("·").next().expect("a target row").click();
-    h.run_steps(3);
-    // The view draws drafts while it changes; the snapshot is of the settled view.
+/// Steps until the 3D view has been drawn at full quality.
+fn settle(h: &mut Harness<'_, TaktApp>) {
     for _ in 0..120 {
         if h.state().view_settled() {
             break;
@@ -279,6 +278,42 @@ fn the_window_matches_its_snapshot() {
     }
     assert!(h.state().view_settled(), "the view never settled");
     h.run_steps(1);
+}
+
+#[test]
+fn the_lean_painter_draws_what_eguis_painter_draws() {
+    let Some(mut lean) = harness(demo("p1"), [1100.0, 720.0]) else { return };
+    let Some(mut plain) = harness_with(demo("p1"), [1100.0, 720.0], AppOptions { egui_painter: true, ..options() }) else { return };
+    for h in [&mut lean, &mut plain] {
+        h.run_steps(3);
+        settle(h);
+    }
+    assert_eq!(plain.state().lean_painted_frames(), 0);
+    if !lean.state().cpu_renderer() {
+        assert_eq!(lean.state().lean_painted_frames(), 0, "the lean painter is for CPU renderers only");
+        return;
+    }
+    assert!(lean.state().lean_painted_frames() >= 3, "the lean painter did not take over");
+    let (a, b) = (lean.render().unwrap(), plain.render().unwrap());
+    assert_eq!(a.dimensions(), b.dimensions());
+    let differ = a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0.iter()).any(|(x, y)| x.abs_diff(*y) > 24)).count();
+    let share = differ as f64 / (a.width() * a.height()) as f64;
+    // Only glyph edges may differ (hardware against egui's software bilinear filter).
+    assert!(share < 0.003, "{differ} pixels ({:.2} %) differ between the painters", share * 100.0);
+    // Both show the window: the 3D view (light floor) and the panels (dark).
+    let light = a.pixels().filter(|p| p.0[0] > 180 && p.0[1] > 180).count();
+    assert!(light > 20_000, "the 3D view is missing from the lean-painted window ({light} light pixels)");
+}
+
+#[test]
+fn the_window_matches_its_snapshot() {
+    let Some(mut h) = harness(demo("p1"), [1400.0, 860.0]) else { return };
+    h.run_steps(3);
+    // Select a target so its move handles show in the view.
+    h.get_all_by_label("·").next().expect("a target row").click();
+    h.run_steps(3);
+    // The view draws drafts while it changes; the snapshot is of the settled view.
+    settle(&mut h);
     h.snapshot_options("app_window_p1", &SnapshotOptions::new().threshold(1.0).max_failed_pixels(6000));
 }
 

@@ -16,6 +16,7 @@ pub mod document;
 pub mod fields;
 pub mod file_dialog;
 pub mod frame_stats;
+pub mod lean_paint;
 pub mod style;
 pub mod gizmo;
 pub mod panels;
@@ -212,6 +213,9 @@ pub struct AppOptions {
     pub window_size: Option<[f32; 2]>,
     /// The recent-files list (`None`: the user's, in the config folder).
     pub recent: Option<Recent>,
+    /// Paint with egui's own painter even on a CPU renderer (see [`lean_paint`]); for
+    /// comparisons.
+    pub egui_painter: bool,
     /// Paint the panels' background instead of relying on the window being cleared to
     /// the panel colour (for hosts that clear to something else, like egui_kittest).
     pub painted_background: bool,
@@ -261,6 +265,8 @@ pub struct TaktApp {
     title_sent: String,
     adapter: String,
     frames: u64,
+    /// Frames the lean painter drew.
+    lean_frames: u64,
     /// egui's wgpu state (for the renderer's statistics).
     render_state: Option<egui_wgpu::RenderState>,
     /// The format of the export whose folder dialog is open.
@@ -274,6 +280,9 @@ impl TaktApp {
         let (gpu, samples, cpu, adapter) = match render_state {
             Some(rs) => {
                 let (samples, cpu) = viewport::ViewportGpu::install(rs);
+                if cpu && !opts.egui_painter {
+                    lean_paint::LeanGpu::install(rs);
+                }
                 let info = rs.adapter.get_info();
                 (true, samples, cpu, format!("{} ({:?})", info.name, info.backend))
             }
@@ -289,7 +298,7 @@ impl TaktApp {
             run: None,
             samples: Vec::new(),
             player: Player::default(),
-            viewport: Viewport::new(gpu, samples, cpu),
+            viewport: Viewport::new(gpu, samples, cpu, gpu && cpu && !opts.egui_painter),
             file_dialog: None,
             modal: None,
             cmds: Vec::new(),
@@ -304,6 +313,7 @@ impl TaktApp {
             title_sent: String::new(),
             adapter,
             frames: 0,
+            lean_frames: 0,
             render_state: render_state.cloned(),
             export_format: None,
         };
@@ -315,6 +325,16 @@ impl TaktApp {
             app.cmds.push(Command::Run);
         }
         app
+    }
+
+    /// Frames whose main layer the lean painter drew (see [`lean_paint`]).
+    pub fn lean_painted_frames(&self) -> u64 {
+        self.lean_frames
+    }
+
+    /// Whether the wgpu adapter renders on the CPU (lavapipe, llvmpipe).
+    pub fn cpu_renderer(&self) -> bool {
+        self.viewport.cpu_renderer
     }
 
     /// Whether the 3D view was last drawn at full quality (not a draft while it moves).
@@ -423,6 +443,11 @@ impl TaktApp {
         // An edit shows in the next frame (the view and checks follow the document).
         if self.opts.frame_stats || self.doc.state() != state_before {
             ctx.request_repaint();
+        }
+        if self.viewport.lean_paint {
+            if let Some(rs) = &self.render_state {
+                self.lean_frames += lean_paint::take_over(&ctx, rs) as u64;
+            }
         }
         let renders = self.render_state.as_ref().map_or(0, viewport::ViewportGpu::renders);
         self.stats.frame(t0.elapsed(), self.run.is_some(), renders, self.opts.frame_stats);
@@ -1071,7 +1096,7 @@ impl TaktApp {
             (self.doc.state(), self.generation).hash(&mut h);
             h.finish()
         };
-        let input = ViewInput { solution, poses: &poses, roadmap, stale, content };
+        let input = ViewInput { solution, poses: &poses, roadmap, stale, content, live: self.run.is_some() };
         let before = self.st.selection;
         self.viewport.show(ui, &mut self.doc, &mut self.st, &input);
         // A pick in the view brings its editor up.

@@ -61,6 +61,8 @@ struct ViewCallback {
     size: [u32; 2],
     /// Identifies scene, camera and size together.
     key: u64,
+    /// Rendered at reduced resolution (magnified when drawn).
+    draft: bool,
 }
 
 impl egui_wgpu::CallbackTrait for ViewCallback {
@@ -93,7 +95,7 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
 
     fn paint(&self, _info: egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, resources: &egui_wgpu::CallbackResources) {
         if let Some(gpu) = resources.get::<ViewportGpu>() {
-            gpu.blit.paint(pass);
+            gpu.blit.paint(pass, self.draft);
         }
     }
 }
@@ -126,6 +128,8 @@ pub struct ViewInput<'a> {
     /// Changes whenever the cell, the solution or the roadmap shown changes (the scene
     /// is rebuilt only when something it depends on changed).
     pub content: u64,
+    /// An optimiser run is in progress (its live best is shown).
+    pub live: bool,
 }
 
 /// The view's state between frames.
@@ -138,6 +142,9 @@ pub struct Viewport {
     pub samples: u32,
     /// The renderer runs on the CPU: render at half resolution while the view moves.
     pub cpu_renderer: bool,
+    /// The window's main layer is painted by [`super::lean_paint`] (so the view's
+    /// callback is one it paints).
+    pub lean_paint: bool,
     /// Scene and camera of the last frame, and when they last changed (egui time, s).
     last_view: (u64, f64),
     gizmo: Gizmo,
@@ -157,12 +164,13 @@ const NUDGE: [f64; 3] = [0.010, 0.001, 0.100];
 
 impl Viewport {
     /// A view; `gpu` when a renderer was installed.
-    pub fn new(gpu: bool, samples: u32, cpu_renderer: bool) -> Self {
+    pub fn new(gpu: bool, samples: u32, cpu_renderer: bool, lean_paint: bool) -> Self {
         Viewport {
             camera: OrbitCamera::default(),
             gpu,
             samples,
             cpu_renderer,
+            lean_paint,
             last_view: (0, f64::NEG_INFINITY),
             gizmo: Gizmo::default(),
             scene: None,
@@ -276,7 +284,10 @@ impl Viewport {
                 self.last_view = (view_key, now);
             }
             let moving = now - self.last_view.1 < SETTLE_S;
-            self.reduced = self.cpu_renderer && moving;
+            // A live run changes the tours every few hundred ms: on a CPU renderer the
+            // view stays a draft until the run ends (a full-quality render is a frame
+            // of ≈ 60 ms there).
+            self.reduced = self.cpu_renderer && (moving || input.live);
             let scale = if self.reduced {
                 // One more frame once it has settled, at full resolution.
                 ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(SETTLE_S));
@@ -290,7 +301,7 @@ impl Viewport {
                 (view_key, px).hash(&mut h);
                 h.finish()
             };
-            ui.painter().set(slot, egui_wgpu::Callback::new_paint_callback(rect, ViewCallback { scene: scene.clone(), camera: self.camera, size: px, key }));
+            ui.painter().set(slot, super::lean_paint::callback(rect, ViewCallback { scene: scene.clone(), camera: self.camera, size: px, key, draft: self.reduced }, self.lean_paint));
         } else {
             ui.painter().set(slot, egui::Shape::rect_filled(rect, 0.0, egui::Color32::from_rgb(60, 64, 72)));
             ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, "3D view unavailable: no wgpu adapter", egui::FontId::proportional(16.0), egui::Color32::LIGHT_GRAY);

@@ -56,6 +56,8 @@ pub fn run(a: GuiArgs) -> Result<(), CliError> {
         window_size: Some([size[0] as f32, size[1] as f32]),
         recent: None,
         painted_background: false,
+        // TAKT_PAINTER=egui: egui's own painter on a CPU renderer too (for comparisons).
+        egui_painter: std::env::var("TAKT_PAINTER").is_ok_and(|v| v == "egui"),
     };
     crate::app::run(doc, opts).map_err(|e| CliError::failed(format!("the desktop app could not open a window ({e}); {HEADLESS}")))
 }

@@ -435,10 +435,15 @@ impl Renderer {
 /// fullscreen triangle), texel for texel; the bytes land unchanged whether or not
 /// that pass's target is sRGB.
 pub struct Blit {
-    pipeline: wgpu::RenderPipeline,
+    /// Texel for texel (the source is the viewport's size).
+    copy: wgpu::RenderPipeline,
+    /// Bilinear magnification (a smaller draft).
+    scale: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
     /// Whether the pass's target encodes sRGB itself (then the source is read decoded).
     srgb_target: bool,
+    /// The bound source: its bind group and target id.
     group: Option<(wgpu::BindGroup, u64)>,
 }
 
@@ -451,36 +456,52 @@ impl Blit {
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("takt blit"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
                 },
-                count: None,
-            }],
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
         });
         let pipeline_layout =
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("takt blit"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        let pipeline = |entry: &str| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("takt blit"),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState { format: target_format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("takt blit"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState { format: target_format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
-            }),
-            multiview_mask: None,
-            cache: None,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
         });
-        Blit { pipeline, layout, srgb_target: target_format.is_srgb(), group: None }
+        Blit { copy: pipeline("fs_main"), scale: pipeline("fs_scale"), layout, sampler, srgb_target: target_format.is_srgb(), group: None }
     }
 
     /// Binds `target` as the source (call after creating or resizing the target).
@@ -492,18 +513,22 @@ impl Blit {
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("takt blit"),
             layout: &self.layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(if self.srgb_target { &target.view } else { &target.raw_view }),
-            }],
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(if self.srgb_target { &target.view } else { &target.raw_view }),
+                },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+            ],
         });
         self.group = Some((group, id));
     }
 
-    /// Draws the source over the pass's current viewport.
-    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
+    /// Draws the source over the pass's current viewport: texel for texel, or with
+    /// `magnify` (a source smaller than the viewport) bilinearly filtered.
+    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, magnify: bool) {
         if let Some((group, _)) = &self.group {
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(if magnify { &self.scale } else { &self.copy });
             pass.set_bind_group(0, group, &[]);
             pass.draw(0..3, 0..1);
         }

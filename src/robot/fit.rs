@@ -40,7 +40,8 @@ fn max_fk_difference(steps: &[ChainStep], opw: &OpwSolver, qs: &[Joints]) -> (f6
         let a = chain_fk(steps, q);
         let b = opw.forward(q);
         let d = a.translation_distance(&b).max(a.rotation_distance(&b));
-        if !(d <= worst.0) {
+        // A NaN difference counts as the worst.
+        if d.is_nan() || d > worst.0 {
             worst = (d, *q);
         }
     }
@@ -51,7 +52,7 @@ fn max_fk_difference(steps: &[ChainStep], opw: &OpwSolver, qs: &[Joints]) -> (f6
 pub fn check_opw_matches_chain(model: &RobotModel, path: &Path) -> Result<(), RobotError> {
     let qs = probe_configurations(&model.lower_limits(), &model.upper_limits());
     let (d, q) = max_fk_difference(&model.steps, &model.opw, &qs);
-    if !(d <= MATCH_TOL) {
+    if d.is_nan() || d > MATCH_TOL {
         return Err(RobotError::RobotFile {
             path: path.to_path_buf(),
             message: format!(

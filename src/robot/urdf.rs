@@ -104,7 +104,7 @@ pub fn parse_urdf(text: &str, origin: &Path, mesh_dir: &Path, options: &UrdfOpti
             urdf_rs::JointType::Fixed => None,
             urdf_rs::JointType::Revolute => {
                 let axis = DVec3::from(j.axis.xyz.0);
-                if !(axis.length() > 1e-9) || !axis.is_finite() {
+                if !axis.is_finite() || axis.length() <= 1e-9 {
                     return Err(chain_err(format!("joint '{}' has a zero or invalid axis", j.name)));
                 }
                 let l = &j.limit;
