@@ -205,6 +205,8 @@ pub struct AppOptions {
     pub screenshot: Option<PathBuf>,
     /// Print frame-time statistics once a second (and repaint continuously).
     pub frame_stats: bool,
+    /// Turn the camera a little every frame (to measure frames that re-render the view).
+    pub orbit: bool,
     /// Press Run once the window is up.
     pub run_on_start: bool,
     /// Quit after this many seconds.
@@ -1096,6 +1098,10 @@ impl TaktApp {
             (self.doc.state(), self.generation).hash(&mut h);
             h.finish()
         };
+        if self.opts.orbit {
+            self.viewport.camera.orbit(0.5, 0.0);
+            ui.ctx().request_repaint();
+        }
         let input = ViewInput { solution, poses: &poses, roadmap, stale, content, live: self.run.is_some() };
         let before = self.st.selection;
         self.viewport.show(ui, &mut self.doc, &mut self.st, &input);

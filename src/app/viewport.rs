@@ -6,9 +6,11 @@
 //! arrow-key nudges.
 //!
 //! The scene is rendered only when it or the camera changed; otherwise the last image
-//! is blitted again. On a CPU renderer (lavapipe) the view renders at half resolution
-//! while it changes (orbiting, playback, a live optimiser) and once at full resolution
-//! when it has been still for [`SETTLE_S`].
+//! is blitted again (texel for texel). On a CPU renderer (lavapipe) changes are drawn
+//! as drafts with one sample instead of 4× MSAA: at half resolution (magnified) while
+//! the camera, a handle or playback moves, at full resolution while an optimiser run
+//! updates the tours; the full-quality render follows once the view has been still
+//! for [`SETTLE_S`] and no run is live.
 
 use super::gizmo::{Gizmo, PointerInput, Projection};
 use super::pick::pick;
@@ -24,16 +26,30 @@ use std::sync::Arc;
 
 /// The GPU side, kept in egui_wgpu's `callback_resources`.
 pub struct ViewportGpu {
-    renderer: Renderer,
-    target: Option<RenderTarget>,
+    /// Full quality (MSAA).
+    fine: Pass,
+    /// Drafts on a CPU renderer: one sample (MSAA costs lavapipe about three times the
+    /// time of a plain render).
+    draft: Option<Pass>,
     blit: Blit,
     format: wgpu::TextureFormat,
-    samples: u32,
-    /// What the target holds now (scene, camera, size), so an unchanged view is only
-    /// blitted, not rendered again.
+    /// What the blit shows now (scene, camera, size, quality), so an unchanged view is
+    /// only blitted, not rendered again.
     rendered: Option<u64>,
     /// Frames actually rendered.
     renders: u64,
+}
+
+/// A renderer of one sample count and its target.
+struct Pass {
+    renderer: Renderer,
+    target: Option<RenderTarget>,
+}
+
+impl Pass {
+    fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Pass {
+        Pass { renderer: Renderer::new(device, format, samples), target: None }
+    }
 }
 
 impl ViewportGpu {
@@ -43,9 +59,11 @@ impl ViewportGpu {
         let format = crate::render::gpu::COLOR_FORMAT;
         let flags = rs.adapter.get_texture_format_features(format).flags;
         let samples = if flags.sample_count_supported(4) { 4 } else { 1 };
-        let gpu = ViewportGpu { renderer: Renderer::new(&rs.device, format, samples), target: None, blit: Blit::new(&rs.device, rs.target_format), format, samples, rendered: None, renders: 0 };
+        let cpu = rs.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        let draft = (cpu && samples > 1).then(|| Pass::new(&rs.device, format, 1));
+        let gpu = ViewportGpu { fine: Pass::new(&rs.device, format, samples), draft, blit: Blit::new(&rs.device, rs.target_format), format, rendered: None, renders: 0 };
         rs.renderer.write().callback_resources.insert(gpu);
-        (samples, rs.adapter.get_info().device_type == wgpu::DeviceType::Cpu)
+        (samples, cpu)
     }
 
     /// How many times the 3D scene was rendered (not just blitted) so far.
@@ -61,8 +79,10 @@ struct ViewCallback {
     size: [u32; 2],
     /// Identifies scene, camera and size together.
     key: u64,
-    /// Rendered at reduced resolution (magnified when drawn).
+    /// A draft (one sample on a CPU renderer).
     draft: bool,
+    /// Rendered at reduced resolution (magnified when drawn).
+    magnify: bool,
 }
 
 impl egui_wgpu::CallbackTrait for ViewCallback {
@@ -75,27 +95,30 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(gpu) = resources.get_mut::<ViewportGpu>() else { return Vec::new() };
-        if gpu.target.as_ref().is_none_or(|t| t.size != self.size) {
-            let target = RenderTarget::new(device, gpu.format, gpu.samples, self.size);
-            gpu.blit.set_source(device, &target);
-            gpu.target = Some(target);
-            gpu.rendered = None;
+        let format = gpu.format;
+        let pass = match (&mut gpu.draft, self.draft) {
+            (Some(draft), true) => draft,
+            _ => &mut gpu.fine,
+        };
+        let mut new_target = false;
+        if pass.target.as_ref().is_none_or(|t| t.size != self.size) {
+            pass.target = Some(RenderTarget::new(device, format, pass.renderer.samples(), self.size));
+            new_target = true;
         }
-        if gpu.rendered == Some(self.key) {
-            return Vec::new();
-        }
-        gpu.renderer.prepare(device, queue, &self.scene, &self.camera, self.size);
-        if let Some(target) = &gpu.target {
-            gpu.renderer.render(encoder, target);
+        let Some(target) = &pass.target else { return Vec::new() };
+        if gpu.rendered != Some(self.key) || new_target {
+            pass.renderer.prepare(device, queue, &self.scene, &self.camera, self.size);
+            pass.renderer.render(encoder, target);
             gpu.rendered = Some(self.key);
             gpu.renders += 1;
         }
+        gpu.blit.set_source(device, target);
         Vec::new()
     }
 
     fn paint(&self, _info: egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, resources: &egui_wgpu::CallbackResources) {
         if let Some(gpu) = resources.get::<ViewportGpu>() {
-            gpu.blit.paint(pass, self.draft);
+            gpu.blit.paint(pass, self.magnify);
         }
     }
 }
@@ -140,7 +163,7 @@ pub struct Viewport {
     pub gpu: bool,
     /// MSAA samples of the renderer.
     pub samples: u32,
-    /// The renderer runs on the CPU: render at half resolution while the view moves.
+    /// The renderer runs on the CPU: draw drafts while the view changes.
     pub cpu_renderer: bool,
     /// The window's main layer is painted by [`super::lean_paint`] (so the view's
     /// callback is one it paints).
@@ -288,20 +311,26 @@ impl Viewport {
             // view stays a draft until the run ends (a full-quality render is a frame
             // of ≈ 60 ms there).
             self.reduced = self.cpu_renderer && (moving || input.live);
+            // Drafts: one sample, and half the resolution while the camera or a
+            // handle moves (a live run alone keeps the resolution).
             let scale = if self.reduced {
-                // One more frame once it has settled, at full resolution.
+                // One more frame once it has settled, at full quality.
                 ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(SETTLE_S));
-                0.5
+                if moving {
+                    0.5
+                } else {
+                    1.0
+                }
             } else {
                 1.0
             };
             let px = [(size.x * ppp * scale).round().max(1.0) as u32, (size.y * ppp * scale).round().max(1.0) as u32];
             let key = {
                 let mut h = std::collections::hash_map::DefaultHasher::new();
-                (view_key, px).hash(&mut h);
+                (view_key, px, self.reduced).hash(&mut h);
                 h.finish()
             };
-            ui.painter().set(slot, super::lean_paint::callback(rect, ViewCallback { scene: scene.clone(), camera: self.camera, size: px, key, draft: self.reduced }, self.lean_paint));
+            ui.painter().set(slot, super::lean_paint::callback(rect, ViewCallback { scene: scene.clone(), camera: self.camera, size: px, key, draft: self.reduced, magnify: scale < 1.0 }, self.lean_paint));
         } else {
             ui.painter().set(slot, egui::Shape::rect_filled(rect, 0.0, egui::Color32::from_rgb(60, 64, 72)));
             ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, "3D view unavailable: no wgpu adapter", egui::FontId::proportional(16.0), egui::Color32::LIGHT_GRAY);

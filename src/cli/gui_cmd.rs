@@ -21,6 +21,10 @@ pub struct GuiArgs {
     /// Print frame-time statistics to stderr once a second (the app repaints continuously).
     #[arg(long)]
     pub frame_stats: bool,
+    /// Turn the camera continuously (with --frame-stats: frame times while the view is
+    /// re-rendered every frame, as when orbiting).
+    #[arg(long)]
+    pub orbit: bool,
     /// Quit after this many seconds.
     #[arg(long, value_name = "SECONDS")]
     pub quit_after: Option<f64>,
@@ -51,6 +55,7 @@ pub fn run(a: GuiArgs) -> Result<(), CliError> {
     let opts = crate::app::AppOptions {
         screenshot: a.screenshot,
         frame_stats: a.frame_stats,
+        orbit: a.orbit,
         run_on_start: a.run,
         quit_after: a.quit_after,
         window_size: Some([size[0] as f32, size[1] as f32]),
