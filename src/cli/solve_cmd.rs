@@ -70,15 +70,7 @@ pub fn run(a: SolveArgs) -> Result<(), CliError> {
     .map_err(|e| CliError::failed(format!("{}: {e}", a.cell.display())))?;
 
     let solution = solution_from_plan(&cell, &problem, &result.plan, weights, solver_info(kind, seed, &result));
-    let header = format!(
-        "{}: {} targets, {} robots, solver {} ({} iterations in {:.1} s, seed {seed})",
-        cell.name,
-        cell.targets.len(),
-        cell.robots.len(),
-        kind.name(),
-        result.iterations,
-        result.seconds
-    );
+    let header = run_header(&cell, kind, &format!("{} iterations in {:.1} s, seed {seed}", result.iterations, result.seconds));
     finish(&a, &solution, &[header], "segments not collision-checked (--no-plan)")
 }
 
@@ -143,16 +135,7 @@ fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weigh
     let info = crate::solution::SolverInfo { roadmaps_from_cache: Some(from_cache), planned_segments: Some(outcome.edges_planned), ..solver_info(kind, seed, result) };
     let solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, true);
     let header = [
-        format!(
-            "{}: {} targets, {} robots, solver {} ({} iterations, {} rounds, {:.1} s, seed {seed})",
-            cell.name,
-            cell.targets.len(),
-            cell.robots.len(),
-            kind.name(),
-            result.iterations,
-            outcome.rounds,
-            result.seconds
-        ),
+        run_header(cell, kind, &format!("{} iterations, {} rounds, {:.1} s, seed {seed}", result.iterations, outcome.rounds, result.seconds)),
         format!("roadmaps: {from_cache} of {} loaded from the cache; {} segments checked, {} planned around obstacles", cell.robots.len(), outcome.edges_checked, outcome.edges_planned),
     ];
     finish(a, &solution, &header, "every segment collision-free")
@@ -206,4 +189,10 @@ fn progress_bar(rx: mpsc::Receiver<Progress>, seconds: f64, show: bool) {
     if show {
         let _ = writeln!(std::io::stderr());
     }
+}
+
+/// The first line of a solve's report: the cell, its size, the solver and `run` (how it
+/// ran) in parentheses.
+fn run_header(cell: &crate::cell::Cell, kind: SolverKind, run: &str) -> String {
+    format!("{}: {} targets, {} robots, solver {} ({run})", cell.name, cell.targets.len(), cell.robots.len(), kind.name())
 }
