@@ -30,6 +30,8 @@ pub struct LeanGpu {
     vertices: GrowingBuffer,
     indices: GrowingBuffer,
     atlas_group: Option<wgpu::BindGroup>,
+    /// This frame's vertex and index bytes (kept between frames: no allocation once warm).
+    scratch: (Vec<u8>, Vec<u8>),
 }
 
 /// Size in bytes of one egui vertex as uploaded: position, uv (f32 × 4) and colour.
@@ -119,6 +121,7 @@ impl LeanGpu {
             vertices: GrowingBuffer::new(wgpu::BufferUsages::VERTEX),
             indices: GrowingBuffer::new(wgpu::BufferUsages::INDEX),
             atlas_group: None,
+            scratch: (Vec::new(), Vec::new()),
         }
     }
 }
@@ -257,7 +260,9 @@ impl CallbackTrait for LeanFrame {
             }
         }
         let Some(gpu) = resources.get_mut::<LeanGpu>() else { return commands };
-        let (mut vertices, mut indices) = (Vec::new(), Vec::new());
+        let (vertices, indices) = &mut gpu.scratch;
+        vertices.clear();
+        indices.clear();
         for p in self.primitives.iter() {
             if let Primitive::Mesh(m) = &p.primitive {
                 for v in &m.vertices {
@@ -272,8 +277,8 @@ impl CallbackTrait for LeanFrame {
                 }
             }
         }
-        gpu.vertices.write(device, queue, &vertices);
-        gpu.indices.write(device, queue, &indices);
+        gpu.vertices.write(device, queue, vertices);
+        gpu.indices.write(device, queue, indices);
         let size = [screen.size_in_pixels[0] as f32 / self.ppp, screen.size_in_pixels[1] as f32 / self.ppp, 0.0, 0.0];
         queue.write_buffer(&gpu.locals, 0, &size.iter().flat_map(|f| f.to_ne_bytes()).collect::<Vec<u8>>());
         let view = self.atlas.create_view(&Default::default());

@@ -278,24 +278,32 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// The nice value of the solver's threads: above the UI's 0, so on a machine whose cores
-/// the solver fills, the UI thread and a CPU renderer's threads still run at once.
+/// The nice value of the solver's threads where the idle policy is refused.
 #[cfg(target_os = "linux")]
-const SOLVER_NICE: i32 = 10;
+const SOLVER_NICE: i32 = 19;
 
-/// Lowers the calling thread's scheduling priority to [`SOLVER_NICE`] (on Linux the
-/// nice value belongs to the thread; threads it spawns inherit it). Elsewhere a no-op.
+/// Puts the calling thread in the background: Linux's SCHED_IDLE policy (it runs only
+/// when no ordinary thread wants the core, and yields the moment one wakes up), else
+/// nice [`SOLVER_NICE`]. Both belong to the thread on Linux and are inherited by the
+/// threads it spawns. So on a machine whose cores the solver fills, the UI thread and
+/// a CPU renderer's threads still run at once (with nice 10 alone the solver kept
+/// ≈ 40 % of the samples of a frame-bound app on 2 cores). Elsewhere a no-op.
 fn lower_priority() {
     #[cfg(target_os = "linux")]
-    // SAFETY: setpriority only reads its integer arguments; `who = 0` with PRIO_PROCESS
-    // names the calling thread on Linux. A failure (not permitted) leaves it as it was.
+    // SAFETY: sched_setscheduler reads the parameter struct we pass by reference and
+    // setpriority only its integers; pid/who 0 names the calling thread on Linux. A
+    // failure (not permitted) leaves the thread as it was.
     unsafe {
-        libc::setpriority(libc::PRIO_PROCESS, 0, SOLVER_NICE);
+        let param = libc::sched_param { sched_priority: 0 };
+        if libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) != 0 {
+            libc::setpriority(libc::PRIO_PROCESS, 0, SOLVER_NICE);
+        }
     }
 }
 
 /// Runs `job` at background priority: this thread and a rayon pool of its own (so the
-/// roadmap and IK work, which use rayon, run niced too; the global pool is the UI's).
+/// roadmap and IK work, which use rayon, run in the background too; the global pool is
+/// the UI's).
 fn in_background<R: Send>(job: impl FnOnce() -> R + Send) -> R {
     lower_priority();
     match rayon::ThreadPoolBuilder::new().thread_name(|i| format!("takt-solver-{i}")).start_handler(|_| lower_priority()).build() {
