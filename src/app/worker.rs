@@ -278,26 +278,22 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// The nice value of the solver's threads where the idle policy is refused.
+/// The nice value of the solver's threads: the lowest priority that still guarantees
+/// progress (the scheduler gives a nice-19 thread ≈ 1.5 % of a contended core, where
+/// SCHED_IDLE could starve it, e.g. while tests load every core).
 #[cfg(target_os = "linux")]
 const SOLVER_NICE: i32 = 19;
 
-/// Puts the calling thread in the background: Linux's SCHED_IDLE policy (it runs only
-/// when no ordinary thread wants the core, and yields the moment one wakes up), else
-/// nice [`SOLVER_NICE`]. Both belong to the thread on Linux and are inherited by the
-/// threads it spawns. So on a machine whose cores the solver fills, the UI thread and
-/// a CPU renderer's threads still run at once (with nice 10 alone the solver kept
-/// ≈ 40 % of the samples of a frame-bound app on 2 cores). Elsewhere a no-op.
+/// Lowers the calling thread's priority to [`SOLVER_NICE`] (on Linux the nice value
+/// belongs to the thread and the threads it spawns inherit it), so on a machine whose
+/// cores the solver fills, the UI thread and a CPU renderer's threads still run at
+/// once. Elsewhere a no-op.
 fn lower_priority() {
     #[cfg(target_os = "linux")]
-    // SAFETY: sched_setscheduler reads the parameter struct we pass by reference and
-    // setpriority only its integers; pid/who 0 names the calling thread on Linux. A
-    // failure (not permitted) leaves the thread as it was.
+    // SAFETY: setpriority only reads its integer arguments; `who = 0` with PRIO_PROCESS
+    // names the calling thread on Linux. A failure leaves the thread as it was.
     unsafe {
-        let param = libc::sched_param { sched_priority: 0 };
-        if libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) != 0 {
-            libc::setpriority(libc::PRIO_PROCESS, 0, SOLVER_NICE);
-        }
+        libc::setpriority(libc::PRIO_PROCESS, 0, SOLVER_NICE);
     }
 }
 
