@@ -16,13 +16,13 @@ pub mod document;
 pub mod fields;
 pub mod file_dialog;
 pub mod frame_stats;
-pub mod lean_paint;
-pub mod style;
 pub mod gizmo;
+pub mod lean_paint;
 pub mod panels;
 pub mod pick;
 pub mod playback;
 pub mod plots;
+pub mod style;
 pub mod viewport;
 pub mod worker;
 
