@@ -20,6 +20,7 @@ use crate::solve::pipeline::{self, PipelineOptions};
 use crate::solve::plan::{default_cache_dir, EdgeState, Planner, QueryLimits, Roadmap, RoadmapParams};
 use crate::solve::problem::Problem;
 use crate::solve::sequence::{solve, SolverKind, SolverOptions};
+use crate::solve::stop::RoadmapProgress;
 use crate::solve::{Plan, Progress, Route, Stop, Weights};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
@@ -345,8 +346,25 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
         if out.cancelled() {
             return Err("stopped while building the roadmaps".into());
         }
-        out.stage(format!("roadmap of {} ({} of {})", robot.name, r + 1, cell.robots.len()));
-        let (map, hit) = Roadmap::load_or_build(cell, &world, r, &params, req.cache_dir.as_deref()).map_err(|e| e.to_string())?;
+        let label = format!("roadmap of {} ({} of {})", robot.name, r + 1, cell.robots.len());
+        out.stage(label.clone());
+        // The roadmap's own reports, relayed as the stage line while it is sampled,
+        // connected or loaded.
+        let (tx, rx) = mpsc::channel::<RoadmapProgress>();
+        let (map, hit) = std::thread::scope(|scope| {
+            scope.spawn(|| {
+                for p in rx {
+                    out.stage(format!("{label}: {p}"));
+                }
+            });
+            let mut built = Roadmap::load_or_build_reporting(cell, &world, r, &params, req.cache_dir.as_deref(), Some(tx));
+            // The roadmap keeps its sender for later reports: drop it so the relay ends.
+            if let Ok((map, _)) = &mut built {
+                map.set_progress(None);
+            }
+            built
+        })
+        .map_err(|e| e.to_string())?;
         from_cache += hit as usize;
         out.send(Event::Roadmap(Box::new(RoadmapShow::new(cell, &map, None))));
         maps.push(map);

@@ -126,6 +126,20 @@ pub struct RoadmapProgress {
     pub elapsed: f64,
 }
 
+impl std::fmt::Display for RoadmapProgress {
+    /// One line for a progress display: what the roadmap does and how far it is, e.g.
+    /// "sampling 3200 of 7000 configurations (0.4 s)".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.stage {
+            RoadmapStage::Sampling => write!(f, "sampling {} of {} configurations", self.nodes, self.nodes_wanted)?,
+            RoadmapStage::Connected => write!(f, "{} nodes, {} edges", self.nodes, self.edges)?,
+            RoadmapStage::Loaded => write!(f, "loaded from the cache: {} nodes, {} edges", self.nodes, self.edges)?,
+            RoadmapStage::Validating => write!(f, "checking edges: {} of {} checked, {} collision-free", self.edges_checked, self.edges, self.edges_valid)?,
+        }
+        write!(f, " ({:.1} s)", self.elapsed)
+    }
+}
+
 /// The stages a [`RoadmapProgress`] reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RoadmapStage {
@@ -137,4 +151,21 @@ pub enum RoadmapStage {
     Loaded,
     /// Edges being checked (by a query, or by validating them all).
     Validating,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn roadmap_progress_reads_as_one_line_per_stage() {
+        let p = RoadmapProgress { robot: 0, stage: RoadmapStage::Sampling, nodes: 3200, nodes_wanted: 7000, edges: 0, edges_checked: 0, edges_valid: 0, elapsed: 0.42 };
+        assert_eq!(p.to_string(), "sampling 3200 of 7000 configurations (0.4 s)");
+        let p = RoadmapProgress { stage: RoadmapStage::Validating, nodes: 7000, edges: 44315, edges_checked: 100, edges_valid: 97, ..p };
+        assert_eq!(p.to_string(), "checking edges: 100 of 44315 checked, 97 collision-free (0.4 s)");
+        let p = RoadmapProgress { stage: RoadmapStage::Loaded, ..p };
+        assert_eq!(p.to_string(), "loaded from the cache: 7000 nodes, 44315 edges (0.4 s)");
+        let p = RoadmapProgress { stage: RoadmapStage::Connected, ..p };
+        assert_eq!(p.to_string(), "7000 nodes, 44315 edges (0.4 s)");
+    }
 }
