@@ -322,10 +322,15 @@ impl CallbackTrait for LeanFrame {
                 }
                 Primitive::Callback(pc) => {
                     let Some((_, n)) = Self::nested(p) else { continue };
-                    let (Some([x, y, cw, ch]), Some([vx, vy, vw, vh])) = (clip, pixel_rect(pc.rect, self.ppp, [w, h])) else { continue };
-                    pass.set_scissor_rect(x, y, cw, ch);
-                    pass.set_viewport(vx as f32, vy as f32, vw as f32, vh as f32, 0.0, 1.0);
+                    let Some([x, y, cw, ch]) = clip else { continue };
                     let nested_info = PaintCallbackInfo { viewport: pc.rect, clip_rect: p.clip_rect, pixels_per_point: self.ppp, screen_size_px: [w, h] };
+                    // The viewport egui-wgpu would give the callback (its rounding).
+                    let v = nested_info.viewport_in_pixels();
+                    if v.width_px <= 0 || v.height_px <= 0 {
+                        continue;
+                    }
+                    pass.set_scissor_rect(x, y, cw, ch);
+                    pass.set_viewport(v.left_px as f32, v.top_px as f32, v.width_px as f32, v.height_px as f32, 0.0, 1.0);
                     n.0.paint(nested_info, pass, resources);
                     full_viewport(pass);
                     bind(pass);
