@@ -53,7 +53,7 @@ GUN = {"xyz": [0, 0, 450], "wpr": [0, 0, 0]}
 # well clear of the body (J2 −30, J3 +15, J5 −105: inside J2 −60/+76, J3 −79/+180,
 # J5 ±125).
 HOME = [0, -30, 15, 0, -105, 0]
-SETTINGS = {"alpha": 1, "beta": 1, "metric": "max-joint-time", "safety_margin": 50, "seed": 1, "seconds": 10}
+SETTINGS = {"alpha": 1, "beta": 1, "metric": "trapezoid", "safety_margin": 50, "seed": 1, "seconds": 10}
 SOURCE = "assets/cells/generate.py"
 STANDOFF = 10.0  # mm between a spot and its sheet
 SPIN = 45  # most spots: the gun may turn about its electrode axis in 45° steps

@@ -159,15 +159,21 @@ robots.append(dict(
              offsets=[0, -90, 0, 0, 0, 0], signs=[-1, 1, 1, -1, 1, -1]),
     color=[1.0, 0.4, 0.0]))
 
+# Vendors publish speeds, not accelerations or jerks: say so in every robot file.
+LIMITS_SOURCE = ("assumed: acceleration 2 × the data sheet's joint speed per second, "
+                 "jerk 10 × acceleration per second (no published values)")
+
 for r in robots:
     with open(os.path.join(OUT, r["name"] + ".urdf"), "w") as fh:
         fh.write(urdf(r["name"], r["mat"], r["links"], r["joints"], r["tool_rpy"]))
     d = {"format": "takt-robot/1", "name": r["name"], "display_name": r["display"],
          "vendor": r["vendor"], "urdf": r["name"] + ".urdf", "tip": "tool0",
          "payload_kg": r["payload"], "reach_mm": r["reach"], "opw": r["opw"],
-         "accel": [2 * j[4] for j in r["joints"]], "color": r["color"]}
+         "accel": [2 * j[4] for j in r["joints"]],
+         "jerk": [20 * j[4] for j in r["joints"]],
+         "limits_source": LIMITS_SOURCE, "color": r["color"]}
     # compact arrays, one key per line
-    txt = json.dumps(d, indent=2)
+    txt = json.dumps(d, indent=2, ensure_ascii=False)
     import re
     txt = re.sub(r"\[\s+([^\[\]]*?)\s+\]", lambda m: "[" + " ".join(m.group(1).split()) + "]", txt)
     with open(os.path.join(OUT, r["name"] + ".robot.json"), "w") as fh:

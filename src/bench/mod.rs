@@ -14,6 +14,7 @@
 //! `../shared/bench/` (see its `SOURCES.md`).
 
 pub mod instances;
+pub mod topp;
 pub mod tsplib;
 
 pub use instances::{gtsp, gtsp_outcome, instance_name, mtsp, mtsp_outcome, tours_one_based, EuclideanCost, GtspOutcome, MatrixCost, MtspOutcome};

@@ -120,6 +120,10 @@ struct SettingsDoc {
     safety_margin: f64,
     seed: u64,
     seconds: f64,
+    /// Millimetres.
+    approach_radius: f64,
+    /// Millimetres.
+    approach_depth: f64,
 }
 
 impl Default for SettingsDoc {
@@ -129,7 +133,16 @@ impl Default for SettingsDoc {
 }
 
 fn settings_doc(s: &Settings) -> SettingsDoc {
-    SettingsDoc { alpha: s.alpha, beta: s.beta, metric: s.metric, safety_margin: mm_from_m(s.safety_margin), seed: s.seed, seconds: s.seconds }
+    SettingsDoc {
+        alpha: s.alpha,
+        beta: s.beta,
+        metric: s.metric,
+        safety_margin: mm_from_m(s.safety_margin),
+        seed: s.seed,
+        seconds: s.seconds,
+        approach_radius: mm_from_m(s.approach_radius),
+        approach_depth: mm_from_m(s.approach_depth),
+    }
 }
 
 impl Serialize for ModelRef {
@@ -296,7 +309,16 @@ fn build(doc: CellDoc, origin: &Path, base_dir: &Path, report: &mut Report) -> O
     }
 
     let s = &doc.settings;
-    let settings = Settings { alpha: s.alpha, beta: s.beta, metric: s.metric, safety_margin: m_from_mm(s.safety_margin), seed: s.seed, seconds: s.seconds };
+    let settings = Settings {
+        alpha: s.alpha,
+        beta: s.beta,
+        metric: s.metric,
+        safety_margin: m_from_mm(s.safety_margin),
+        seed: s.seed,
+        seconds: s.seconds,
+        approach_radius: m_from_mm(s.approach_radius),
+        approach_depth: m_from_mm(s.approach_depth),
+    };
 
     let facts: Vec<RobotFacts> =
         robots.iter().map(|r| RobotFacts { name: &r.doc.name, model: r.model.as_deref(), base: &r.base, home: &r.home, tool: &r.tool }).collect();
@@ -490,6 +512,6 @@ mod tests {
     #[test]
     fn settings_default_when_absent() {
         let d: SettingsDoc = serde_json::from_str(r#"{ "alpha": 2 }"#).unwrap();
-        assert_eq!((d.alpha, d.beta, d.safety_margin, d.seed, d.seconds, d.metric), (2.0, 1.0, 50.0, 1, 10.0, Metric::MaxJointTime));
+        assert_eq!((d.alpha, d.beta, d.safety_margin, d.seed, d.seconds, d.metric), (2.0, 1.0, 50.0, 1, 10.0, Metric::Trapezoid));
     }
 }

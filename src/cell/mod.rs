@@ -290,12 +290,33 @@ pub struct Settings {
     pub seed: u64,
     /// Time budget of a solve (seconds).
     pub seconds: f64,
+    /// Radius of the weld approach corridor about a target's approach axis, inside which
+    /// the gun tip may enter the part (metres; file: mm).
+    pub approach_radius: f64,
+    /// Length of the approach corridor, from the target back along its approach axis
+    /// (metres; file: mm).
+    pub approach_depth: f64,
 }
 
+/// Default [`Settings::approach_radius`]: 20 mm.
+pub const DEFAULT_APPROACH_RADIUS: f64 = 0.020;
+/// Default [`Settings::approach_depth`]: 150 mm.
+pub const DEFAULT_APPROACH_DEPTH: f64 = 0.150;
+
 impl Default for Settings {
-    /// α = β = 1, `max-joint-time`, 50 mm margin, seed 1, 10 s.
+    /// α = β = 1, `trapezoid` (acceleration-true), 50 mm margin, seed 1, 10 s, approach
+    /// corridor 20 mm × 150 mm.
     fn default() -> Self {
-        Self { alpha: 1.0, beta: 1.0, metric: Metric::MaxJointTime, safety_margin: 0.050, seed: 1, seconds: 10.0 }
+        Self {
+            alpha: 1.0,
+            beta: 1.0,
+            metric: Metric::Trapezoid,
+            safety_margin: 0.050,
+            seed: 1,
+            seconds: 10.0,
+            approach_radius: DEFAULT_APPROACH_RADIUS,
+            approach_depth: DEFAULT_APPROACH_DEPTH,
+        }
     }
 }
 

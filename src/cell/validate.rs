@@ -238,6 +238,18 @@ fn check_settings(s: &Settings, report: &mut Report) {
     } else if s.seconds <= 0.0 {
         report.push("settings.seconds", format!("must be more than 0 (found {} s)", num(s.seconds)));
     }
+    // The corridor must hold the gun tip (10 mm radius, 100 mm long: the collision
+    // module's TIP_RADIUS and TOOL_STANDOFF) and stay a local rule (≤ 1 m).
+    for (key, v, lo) in [("approach_radius", s.approach_radius, 0.010), ("approach_depth", s.approach_depth, 0.100)] {
+        if !v.is_finite() {
+            report.push(format!("settings.{key}"), not_finite(v));
+        } else if !(lo..=1.0).contains(&v) {
+            report.push(
+                format!("settings.{key}"),
+                format!("must be from {} mm to 1000 mm (found {} mm)", num(lo * MM_PER_M), num(v * MM_PER_M)),
+            );
+        }
+    }
 }
 
 /// A length that must be positive (metres; reported in mm).
@@ -324,7 +336,7 @@ mod tests {
         cell.targets.push(t);
         cell.obstacles.push(Obstacle { name: "b".into(), shape: ObstacleShape::Box { pose: Pose::IDENTITY, size: DVec3::new(1.0, 0.0, -1.0) } });
         cell.obstacles.push(Obstacle { name: String::new(), shape: ObstacleShape::Cylinder { pose: Pose::IDENTITY, radius: f64::INFINITY, length: 1.0 } });
-        cell.settings = Settings { alpha: 0.0, beta: 0.0, metric: Metric::Trapezoid, safety_margin: -0.01, seed: 3, seconds: 0.0 };
+        cell.settings = Settings { alpha: 0.0, beta: 0.0, metric: Metric::Trapezoid, safety_margin: -0.01, seed: 3, seconds: 0.0, ..Settings::default() };
         let problems = cell.validate();
         assert_eq!(
             locations(&problems),

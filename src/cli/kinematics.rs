@@ -90,6 +90,8 @@ pub fn robots(json: bool) -> Result<(), CliError> {
                     "upper_deg": m.upper_limits().map(|x| tidy(x.to_degrees())),
                     "max_speed_deg_s": m.max_velocities().map(|x| tidy(x.to_degrees())),
                     "max_accel_deg_s2": m.max_accelerations().map(|x| tidy(x.to_degrees())),
+                    "max_jerk_deg_s3": m.max_jerks().map(|x| tidy(x.to_degrees())),
+                    "limits_source": m.limits_source,
                 })
             })
             .collect();
@@ -100,6 +102,13 @@ pub fn robots(json: bool) -> Result<(), CliError> {
     for m in &models {
         let ranges: Vec<String> = m.joints.iter().map(|j| format!("{:.0}..{:.0}", j.lower.to_degrees(), j.upper.to_degrees())).collect();
         out(&format!("{:<22} {:<24} {:>6} kg {:>6} mm  {}", m.name, m.display_name, m.payload_kg, m.reach_mm, ranges.join(" ")));
+    }
+    out("");
+    out("Acceleration and jerk limits (they set every cycle time):");
+    for m in &models {
+        let fmt = |v: [f64; 6]| v.map(|x| format!("{:.0}", x.to_degrees())).join(" ");
+        out(&format!("  {:<22} speed {} deg/s; accel {} deg/s²; jerk {} deg/s³", m.name, fmt(m.max_velocities()), fmt(m.max_accelerations()), fmt(m.max_jerks())));
+        out(&format!("  {:<22} {}", "", m.limits_source));
     }
     Ok(())
 }

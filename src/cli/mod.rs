@@ -3,6 +3,7 @@
 //! to an exit code (0 success, 1 the work failed, 2 bad input or usage).
 
 mod bench;
+mod bench_motion;
 mod bench_paper;
 mod bench_tsp;
 mod cell_cmd;
@@ -269,6 +270,20 @@ pub enum BenchCommand {
     },
     /// The paper's comparison: min-sum, min-max, EQ, MM, MS weightings on p1-p4 with both solvers (Markdown table, PNG chart).
     Paper(bench_paper::PaperArgs),
+    /// A solution's segment and cycle times against an independent time-optimal
+    /// parameterisation of the same path (phase-plane integration).
+    Motion {
+        /// The cell file.
+        cell: PathBuf,
+        /// The solution file.
+        solution: PathBuf,
+        /// Metric for takt's times (default: the cell's): max-joint-time, trapezoid, s-curve.
+        #[arg(long)]
+        metric: Option<String>,
+        /// Grid points per segment of the reference integration.
+        #[arg(long, default_value_t = crate::bench::topp::DEFAULT_GRID)]
+        grid: usize,
+    },
     /// Generalised TSP on a GTSPLIB file (TSPLIB distance rounding).
     Gtsp {
         /// The instance file (*.gtsp).
@@ -308,6 +323,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             BenchCommand::Prm { cell, robot, nodes, seed } => bench::prm(&cell, &robot, nodes, seed),
             BenchCommand::Mtsp { file, salesmen, objective, run } => bench_tsp::mtsp(&file, salesmen, &objective, run.seconds, run.seed, run.threads, run.iterations),
             BenchCommand::Paper(args) => bench_paper::run(&args),
+            BenchCommand::Motion { cell, solution, metric, grid } => bench_motion::run(&cell, &solution, metric.as_deref(), grid),
             BenchCommand::Gtsp { file, run } => bench_tsp::gtsp(&file, run.seconds, run.seed, run.threads, run.iterations),
         },
     }

@@ -26,6 +26,10 @@ use std::sync::Arc;
 /// maximum speed, per second (vendors do not publish accelerations).
 pub const DEFAULT_ACCEL_FACTOR: f64 = 2.0;
 
+/// Default jerk when a robot file gives none: this many times the joint's maximum
+/// acceleration, per second (an assumption: vendors publish no jerk limits either).
+pub const DEFAULT_JERK_FACTOR: f64 = 10.0;
+
 /// A geometric primitive or mesh, in its own frame (URDF conventions: boxes and
 /// cylinders centred on the origin, cylinders and capsules along z).
 #[derive(Clone, Debug)]
@@ -103,6 +107,8 @@ pub struct JointInfo {
     pub max_velocity: f64,
     /// Maximum acceleration, rad/s².
     pub max_acceleration: f64,
+    /// Maximum jerk, rad/s³.
+    pub max_jerk: f64,
 }
 
 /// A six-axis serial arm.
@@ -123,6 +129,9 @@ pub struct RobotModel {
     pub joints: [JointInfo; 6],
     /// Analytic IK (and fast flange FK).
     pub opw: OpwSolver,
+    /// Where the acceleration and jerk limits come from, for people (the robot file's
+    /// `limits_source`, or a statement that they are assumed).
+    pub limits_source: String,
     /// Display colour of the robot (linear RGB).
     pub color: [f32; 3],
     /// Rated payload (kg) and reach (mm), for listings; 0 when unknown.
@@ -150,6 +159,11 @@ impl RobotModel {
     /// Maximum joint accelerations, rad/s².
     pub fn max_accelerations(&self) -> Joints {
         std::array::from_fn(|i| self.joints[i].max_acceleration)
+    }
+
+    /// Maximum joint jerks, rad/s³.
+    pub fn max_jerks(&self) -> Joints {
+        std::array::from_fn(|i| self.joints[i].max_jerk)
     }
 
     /// True when every joint is within its limits (with [`ik::LIMIT_SLACK`]).

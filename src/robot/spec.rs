@@ -5,10 +5,13 @@
 //! { "format": "takt-robot/1", "name": "my-arm", "urdf": "my_arm.urdf", "tip": "tool0",
 //!   "opw": { "a1": 312, "a2": -225, "b": 0, "c1": 670, "c2": 1075, "c3": 1280, "c4": 215,
 //!            "offsets": [0, 0, -90, 0, 0, 180], "signs": [1, 1, -1, -1, -1, -1] },
-//!   "accel": [260, 230, 250, 360, 360, 520] }
+//!   "accel": [260, 230, 250, 360, 360, 520], "jerk": [2600, 2300, 2500, 3600, 3600, 5200],
+//!   "limits_source": "assumed: 2 × speed per second, jerk 10 × acceleration per second" }
 //! ```
 //! Without `opw`, the parameters are extracted from the URDF (see [`super::fit`]).
-//! Without `accel`, each joint gets [`super::DEFAULT_ACCEL_FACTOR`] × its speed per second.
+//! Without `accel`, each joint gets [`super::DEFAULT_ACCEL_FACTOR`] × its speed per second;
+//! without `jerk`, [`super::DEFAULT_JERK_FACTOR`] × its acceleration per second. Either
+//! default is an assumption and [`RobotModel::limits_source`] says so.
 
 use super::urdf::{parse_urdf, UrdfOptions};
 use super::{fit, JointInfo, OpwParameters, OpwSolver, RobotError, RobotModel};
@@ -100,6 +103,13 @@ pub struct RobotSpec {
     /// Joint accelerations, deg/s².
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub accel: Option<[f64; 6]>,
+    /// Joint jerks, deg/s³ (the `s-curve` metric).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jerk: Option<[f64; 6]>,
+    /// Where `accel` and `jerk` come from (a data sheet, a measurement, or the
+    /// assumption made), shown by `takt robots`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits_source: Option<String>,
     /// Rated payload, kg.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub payload_kg: Option<f64>,
@@ -114,7 +124,7 @@ pub struct RobotSpec {
 impl RobotSpec {
     /// A spec that is just a URDF (everything else defaulted or extracted).
     pub fn for_urdf(urdf: &str) -> Self {
-        RobotSpec { format: None, name: None, display_name: None, vendor: None, urdf: urdf.into(), tip: None, opw: None, accel: None, payload_kg: None, reach_mm: None, color: None }
+        RobotSpec { format: None, name: None, display_name: None, vendor: None, urdf: urdf.into(), tip: None, opw: None, accel: None, jerk: None, limits_source: None, payload_kg: None, reach_mm: None, color: None }
     }
 
     /// Reads a robot file.
@@ -150,20 +160,33 @@ impl RobotSpec {
     pub fn build_from_urdf_text(&self, text: &str, urdf_path: &Path, mesh_dir: &Path) -> Result<RobotModel, RobotError> {
         let file_err = |message: String| RobotError::RobotFile { path: urdf_path.to_path_buf(), message };
         let chain = parse_urdf(text, urdf_path, mesh_dir, &UrdfOptions { tip: self.tip.clone(), load_meshes: true })?;
-        let accel_deg = match self.accel {
-            Some(a) => {
-                if let Some(i) = (0..6).find(|&i| !(a[i].is_finite() && a[i] > 0.0)) {
-                    return Err(file_err(format!("accel[{i}] = {} must be a positive number (deg/s²)", a[i])));
-                }
-                Some(a)
+        let positive = |name: &str, v: Option<[f64; 6]>, unit: &str| -> Result<Option<[f64; 6]>, RobotError> {
+            match v {
+                Some(a) => match (0..6).find(|&i| !(a[i].is_finite() && a[i] > 0.0 && a[i] < 1e9)) {
+                    Some(i) => Err(file_err(format!("{name}[{i}] = {} must be a positive number below 1e9 ({unit})", a[i]))),
+                    None => Ok(Some(a)),
+                },
+                None => Ok(None),
             }
-            None => None,
         };
+        let accel_deg = positive("accel", self.accel, "deg/s²")?;
+        let jerk_deg = positive("jerk", self.jerk, "deg/s³")?;
         let joints: [JointInfo; 6] = std::array::from_fn(|i| {
             let (name, lower, upper, vel) = chain.joints[i].clone();
             let max_acceleration = accel_deg.map(|a| a[i].to_radians()).unwrap_or(super::DEFAULT_ACCEL_FACTOR * vel);
-            JointInfo { name, lower, upper, max_velocity: vel, max_acceleration }
+            let max_jerk = jerk_deg.map(|j| j[i].to_radians()).unwrap_or(super::DEFAULT_JERK_FACTOR * max_acceleration);
+            JointInfo { name, lower, upper, max_velocity: vel, max_acceleration, max_jerk }
         });
+        let limits_source = match (&self.limits_source, accel_deg, jerk_deg) {
+            (Some(s), _, _) => s.clone(),
+            (None, Some(_), Some(_)) => "accelerations and jerks from the robot file (source not stated)".into(),
+            (None, Some(_), None) => format!("accelerations from the robot file (source not stated); jerks assumed: {} × acceleration per second", super::DEFAULT_JERK_FACTOR),
+            (None, None, _) => format!(
+                "assumed: acceleration {} × speed per second, jerk {} × acceleration per second (no published values)",
+                super::DEFAULT_ACCEL_FACTOR,
+                super::DEFAULT_JERK_FACTOR
+            ),
+        };
         let lower = std::array::from_fn(|i| joints[i].lower);
         let upper = std::array::from_fn(|i| joints[i].upper);
         let params = match &self.opw {
@@ -182,6 +205,7 @@ impl RobotSpec {
             steps: chain.steps,
             joints,
             opw: OpwSolver::new(params, lower, upper),
+            limits_source,
             color: self.color.unwrap_or([0.8, 0.8, 0.8]),
             payload_kg: self.payload_kg.unwrap_or(0.0),
             reach_mm: self.reach_mm.unwrap_or(0.0),

@@ -52,11 +52,7 @@ pub fn show(ui: &mut Ui, doc: &mut Document, st: &mut UiState) {
         let mut metric = s.metric;
         let combo = egui::ComboBox::from_id_salt("metric").selected_text(metric.as_str()).show_ui(ui, |ui| {
             for m in Metric::ALL {
-                let tip = match m {
-                    Metric::MaxJointTime => "the paper's eq. (6): max over joints of |Δq| / v_max",
-                    Metric::Trapezoid => "synchronised point-to-point with acceleration limits",
-                };
-                ui.selectable_value(&mut metric, m, m.as_str()).on_hover_text(tip);
+                ui.selectable_value(&mut metric, m, m.as_str()).on_hover_text(m.describe());
             }
         });
         name(&combo.response, egui::Role::ComboBox, "metric");

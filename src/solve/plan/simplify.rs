@@ -103,7 +103,7 @@ mod tests {
 
     #[test]
     fn shortcuts_keep_the_path_valid_and_not_longer() {
-        let motion = MotionModel::from_limits(Metric::MaxJointTime, [1.0; 6], [2.0; 6]);
+        let motion = MotionModel::from_limits(Metric::MaxJointTime, [1.0; 6], [2.0; 6], [20.0; 6]);
         let mut rng = rand::rngs::StdRng::seed_from_u64(5);
         let mut path = zigzag();
         let (start, goal, before) = (path[0], *path.last().unwrap(), path_time(&motion, &path));
