@@ -472,6 +472,12 @@ fn check_times(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mut Che
             rep.errors.push(format!("{name} = {w}: the weights must be numbers ≥ 0"));
         }
     }
+    if let Some(m) = sol.metric.filter(|&m| m != cell.settings.metric) {
+        rep.errors.push(format!(
+            "metric: the solution's times are under the {m} metric, but the cell's settings.metric is {} (solve again, or set the cell's metric to {m})",
+            cell.settings.metric
+        ));
+    }
     for e in entries {
         let rp = &sol.robots[e.index];
         let robot = e.cell_robot;

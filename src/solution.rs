@@ -84,6 +84,9 @@ pub struct Solution {
     pub total_motion: f64,
     /// True only when every segment was checked collision-free.
     pub collision_free: bool,
+    /// The motion model the times were computed with (`None` in files written before it
+    /// was recorded).
+    pub metric: Option<crate::motion::Metric>,
     /// Per robot, in the cell's robot order.
     pub robots: Vec<RobotPath>,
     /// The solver run.
@@ -151,6 +154,8 @@ struct FileSolution {
     cycle_time: f64,
     total_motion: f64,
     collision_free: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    metric: Option<crate::motion::Metric>,
     robots: Vec<FileRobot>,
     solver: SolverInfo,
 }
@@ -187,6 +192,7 @@ impl Solution {
             cycle_time: self.cycle_time,
             total_motion: self.total_motion,
             collision_free: self.collision_free,
+            metric: self.metric,
             robots: self
                 .robots
                 .iter()
@@ -269,6 +275,7 @@ impl Solution {
             cycle_time: f.cycle_time,
             total_motion: f.total_motion,
             collision_free: f.collision_free,
+            metric: f.metric,
             robots,
             solver: f.solver,
         })
@@ -298,6 +305,7 @@ mod tests {
             objective: 3.0,
             cycle_time: 1.0,
             total_motion: 2.0,
+            metric: None,
             collision_free: false,
             robots: vec![RobotPath {
                 name: "R1".into(),

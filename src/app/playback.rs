@@ -208,6 +208,7 @@ mod tests {
             cycle_time: 2.0,
             total_motion: 2.0,
             collision_free: false,
+            metric: None,
             robots,
             solver: SolverInfo { name: "test".into(), seed: 1, seconds: 0.0, iterations: 0, roadmaps_from_cache: None, planned_segments: None },
         }

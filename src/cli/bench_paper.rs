@@ -62,6 +62,10 @@ pub struct PaperArgs {
     /// Steps 1-2 only: no collision-free path planning.
     #[arg(long)]
     pub no_plan: bool,
+    /// Motion model of every run (default: the cells' own, `trapezoid`;
+    /// `max-joint-time` is the paper's eq. (6) for reproducing its tables).
+    #[arg(long)]
+    pub metric: Option<String>,
     /// Demo cells, comma-separated.
     #[arg(long, default_value = "p1,p2,p3,p4")]
     pub cells: String,
@@ -146,6 +150,8 @@ pub(crate) struct Settings {
     pub jobs: usize,
     /// Steps 1–3 (true) or 1–2.
     pub plan: bool,
+    /// The motion model of every run.
+    pub metric: crate::motion::Metric,
 }
 
 /// Runs `takt bench paper`.
@@ -206,10 +212,17 @@ fn validate(a: &PaperArgs) -> Result<Settings, CliError> {
     if !(a.seconds.is_finite() && a.seconds > 0.0) {
         return Err(CliError::bad_input(format!("--seconds: {} must be a positive number", a.seconds)));
     }
+    let metric_override: Option<crate::motion::Metric> = match &a.metric {
+        Some(name) => Some(name.parse().map_err(|e: String| CliError::bad_input(format!("--metric: {e}")))?),
+        None => None,
+    };
     let list = |s: &str| s.split(',').map(str::trim).filter(|x| !x.is_empty()).map(String::from).collect::<Vec<_>>();
     let mut cells = Vec::new();
     for name in list(&a.cells) {
-        let cell = demo::load(&name).map_err(|_| CliError::bad_input(format!("--cells: {}", demo::unknown_message(&name))))?;
+        let mut cell = demo::load(&name).map_err(|_| CliError::bad_input(format!("--cells: {}", demo::unknown_message(&name))))?;
+        if let Some(m) = metric_override {
+            cell.settings.metric = m;
+        }
         if cells.iter().any(|(n, _)| *n == name) {
             return Err(CliError::bad_input(format!("--cells: {name} is listed twice")));
         }
@@ -228,7 +241,11 @@ fn validate(a: &PaperArgs) -> Result<Settings, CliError> {
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let threads = if a.threads == 0 { cores } else { a.threads };
     let jobs = if a.jobs == 0 { (cores / threads).max(1) } else { a.jobs };
-    Ok(Settings { cells, solvers, seconds: a.seconds, seed: a.seed, threads, jobs, plan: !a.no_plan })
+    let metric = metric_override.unwrap_or_else(|| cells[0].1.settings.metric);
+    if let Some((name, _)) = cells.iter().find(|(_, c)| c.settings.metric != metric) {
+        return Err(CliError::bad_input(format!("--cells: {name} uses another metric than {}; pass --metric to compare under one", cells[0].0)));
+    }
+    Ok(Settings { cells, solvers, seconds: a.seconds, seed: a.seed, threads, jobs, plan: !a.no_plan, metric })
 }
 
 /// With planning: every cell's collision world, its roadmaps built into the cache once
@@ -298,6 +315,9 @@ fn command_line(a: &PaperArgs) -> String {
     }
     if a.no_plan {
         s += " --no-plan";
+    }
+    if let Some(m) = &a.metric {
+        s += &format!(" --metric {m}");
     }
     if a.cells != "p1,p2,p3,p4" {
         s += &format!(" --cells {}", a.cells);

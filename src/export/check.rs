@@ -134,6 +134,7 @@ mod tests {
             cycle_time: 0.0,
             total_motion: 0.0,
             collision_free: false,
+            metric: None,
             robots: vec![RobotPath { name: name.into(), motion_time: 0.0, busy_time: 0.0, targets: vec!["W1".into()], path: points }],
             solver: SolverInfo { name: "takt".into(), seed: 1, seconds: 0.0, iterations: 0, roadmaps_from_cache: None, planned_segments: None },
         }

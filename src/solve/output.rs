@@ -75,6 +75,7 @@ pub fn solution_with_paths(
         cycle_time,
         total_motion: robots.iter().map(|r| r.motion_time).sum(),
         collision_free,
+        metric: Some(cell.settings.metric),
         robots,
         solver,
     }

@@ -94,9 +94,11 @@ pub(crate) fn markdown(runs: &[Run], s: &Settings, command: &str, chart: &Path, 
     let _ = writeln!(m, "# The paper's comparison: min-sum, min-max and sum-max weightings (`takt bench paper`)\n");
     let _ = writeln!(
         m,
-        "`{command}` — {} runs of {} s each, {steps}, {} search thread(s) per run, {} run(s) at a time on {} core(s), seed {}.\n",
+        "`{command}` — {} runs of {} s each, {steps}, motion model `{}` ({}), {} search thread(s) per run, {} run(s) at a time on {} core(s), seed {}.\n",
         runs.len(),
         s.seconds,
+        s.metric,
+        s.metric.describe(),
         s.threads,
         s.jobs,
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
