@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The motion model against TOPP-RA and Ruckig on the demo cells (issue: the clock).
 #
-#   cargo build --release && benches/run_motion.sh [--seconds S] [--python PY]
+#   cargo build --release && benches/run_motion.sh [--seconds S] [--python PY]   (TAKT=path/to/takt to use another build)
 #
 # Solves p1–p4 with their defaults (metric `trapezoid`), runs `takt bench motion` on each
 # solution (takt's times, and its own phase-plane reference), then
@@ -19,7 +19,7 @@ while [ $# -gt 0 ]; do
     *) echo "unknown argument $1" >&2; exit 2 ;;
   esac
 done
-TAKT=target/release/takt
+TAKT=${TAKT:-target/release/takt}
 WORK=$(mktemp -d)
 OUT=benches/results/motion.md
 {

@@ -109,7 +109,9 @@ fn defaults_fill_what_is_left_out() {
     assert_eq!(cell.robots[0].tool, Pose::IDENTITY);
     assert_eq!(cell.robots[0].home, [0.0; 6]);
     let s = cell.settings;
-    assert_eq!((s.alpha, s.beta, s.metric, s.safety_margin, s.seed, s.seconds), (1.0, 1.0, Metric::MaxJointTime, 0.05, 1, 10.0));
+    // The acceleration-true metric is the default; the paper's eq. (6) must be asked for.
+    assert_eq!((s.alpha, s.beta, s.metric, s.safety_margin, s.seed, s.seconds), (1.0, 1.0, Metric::Trapezoid, 0.05, 1, 10.0));
+    assert_eq!((s.approach_radius, s.approach_depth), (0.020, 0.150));
     assert!(cell.obstacles.is_empty() && cell.meta.is_empty());
 }
 
