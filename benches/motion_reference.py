@@ -101,7 +101,7 @@ def main():
                 tr = ruckig_time(seg["joints_from"], seg["joints_to"], v, a, j)
                 t_ruck += tr
                 t_sc += scurve["robots"][k]["segments"][i]["takt"]
-        p = r["process_time"]
+        p = r["process_time"] + r.get("wait_time", 0.0)  # process and planned waits: the same under every model
         row = {"name": r["name"], "takt_busy": t_takt + p, "toppra_busy": t_topp + p, "internal_reference_busy": r["reference_busy_time"]}
         if scurve is not None:
             row.update({"takt_scurve_busy": t_sc + p, "ruckig_busy": t_ruck + p})

@@ -500,7 +500,8 @@ fn check_times(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mut Che
             }
         }
         let process: f64 = e.point_targets.iter().flatten().map(|&t| cell.targets[t].process_time).sum();
-        let busy = motion + process;
+        let waits: f64 = rp.path.iter().map(|p| p.wait).sum();
+        let busy = motion + process + waits;
         if !within((rp.motion_time - motion).abs(), TIME_TOL) {
             rep.errors.push(format!("robot {}: motion_time is {:.4} s, but its segments take {:.4} s", rp.name, rp.motion_time, motion));
         }
@@ -508,8 +509,8 @@ fn check_times(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mut Che
         let known = e.point_targets.iter().all(Option::is_some);
         if known && !within((rp.busy_time - busy).abs(), TIME_TOL) {
             rep.errors.push(format!(
-                "robot {}: busy_time is {:.4} s, but motion {:.4} s + process {:.4} s = {:.4} s",
-                rp.name, rp.busy_time, motion, process, busy
+                "robot {}: busy_time is {:.4} s, but motion {:.4} s + process {:.4} s + waits {:.4} s = {:.4} s",
+                rp.name, rp.busy_time, motion, process, waits, busy
             ));
         }
         rep.robots.push(RobotFigures { name: rp.name.clone(), motion_time: motion, busy_time: busy, targets: e.point_targets.len() });

@@ -1,14 +1,19 @@
 //! The solution: per robot the targets in order and the joint-space path through them
-//! (home → targets and via points → home), with times and the objective figures. The
-//! file is `takt-solution/1` (CONTRACT.md "Solution file"): joints in degrees (URDF
-//! convention), times in seconds. Inside, joints are radians.
+//! (home → targets and via points → home), with times and the objective figures, on one
+//! shared clock: planned waits at path points and the interlock zones robots acquire and
+//! release. The file is `takt-solution/2` (CONTRACT.md "Solution file" and "The shared
+//! timeline …"): joints in degrees (URDF convention), times in seconds; `takt-solution/1`
+//! files read as solutions with no waits and no zones. Inside, joints are radians.
 
 use crate::geom::{joints_from_deg, joints_to_deg, Joints};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The solution file's format tag.
-pub const SOLUTION_FORMAT: &str = "takt-solution/1";
+pub const SOLUTION_FORMAT: &str = "takt-solution/2";
+
+/// The earlier format tag, still read (no waits, no interlocks).
+pub const SOLUTION_FORMAT_V1: &str = "takt-solution/1";
 
 /// What a path point is.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +26,17 @@ pub enum PointKind {
     Via,
 }
 
+impl PointKind {
+    /// The file's name of the kind.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PointKind::Home => "home",
+            PointKind::Target(_) => "target",
+            PointKind::Via => "via",
+        }
+    }
+}
+
 /// One point of a robot's joint-space path.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PathPoint {
@@ -30,6 +46,29 @@ pub struct PathPoint {
     pub joints: Joints,
     /// Motion time from the previous point, seconds (0 for the first).
     pub time_from_prev: f64,
+    /// Planned wait at this point after its process time (an interlock), seconds.
+    pub wait: f64,
+    /// Zones acquired before leaving this point (all at once).
+    pub acquire: Vec<String>,
+    /// Zones released on arrival at this point.
+    pub release: Vec<String>,
+}
+
+impl PathPoint {
+    /// A point reached after `time_from_prev` seconds, with no wait and no zones.
+    pub fn new(kind: PointKind, joints: Joints, time_from_prev: f64) -> PathPoint {
+        PathPoint { kind, joints, time_from_prev, wait: 0.0, acquire: Vec::new(), release: Vec::new() }
+    }
+}
+
+/// An interlock zone: mutual exclusion between the robots named.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Interlock {
+    /// Zone name, e.g. `Z1`.
+    pub zone: String,
+    /// The robots that share it.
+    pub robots: Vec<String>,
 }
 
 /// One robot's part of the solution.
@@ -39,7 +78,7 @@ pub struct RobotPath {
     pub name: String,
     /// Sum of the motion times of its path.
     pub motion_time: f64,
-    /// Motion time plus the process times of its targets.
+    /// Motion time plus the process times of its targets plus its planned waits.
     pub busy_time: f64,
     /// Its targets in visiting order.
     pub targets: Vec<String>,
@@ -89,6 +128,8 @@ pub struct Solution {
     pub metric: Option<crate::motion::Metric>,
     /// Per robot, in the cell's robot order.
     pub robots: Vec<RobotPath>,
+    /// The interlock zones (empty when none).
+    pub interlocks: Vec<Interlock>,
     /// The solver run.
     pub solver: SolverInfo,
 }
@@ -131,6 +172,16 @@ struct FilePoint {
     joints: [f64; 6],
     #[serde(default, skip_serializing_if = "Option::is_none")]
     time_from_prev: Option<f64>,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    wait: f64,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    acquire: Vec<String>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    release: Vec<String>,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 #[derive(Serialize, Deserialize)]
@@ -156,6 +207,8 @@ struct FileSolution {
     collision_free: bool,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     metric: Option<crate::motion::Metric>,
+    #[serde(default)]
+    interlocks: Vec<Interlock>,
     robots: Vec<FileRobot>,
     solver: SolverInfo,
 }
@@ -193,6 +246,7 @@ impl Solution {
             total_motion: self.total_motion,
             collision_free: self.collision_free,
             metric: self.metric,
+            interlocks: self.interlocks.clone(),
             robots: self
                 .robots
                 .iter()
@@ -206,18 +260,16 @@ impl Solution {
                         .iter()
                         .enumerate()
                         .map(|(i, p)| FilePoint {
-                            kind: match p.kind {
-                                PointKind::Home => "home",
-                                PointKind::Target(_) => "target",
-                                PointKind::Via => "via",
-                            }
-                            .into(),
+                            kind: p.kind.name().into(),
                             target: match &p.kind {
                                 PointKind::Target(id) => Some(id.clone()),
                                 _ => None,
                             },
                             joints: joints_to_deg(&p.joints),
                             time_from_prev: (i > 0).then_some(p.time_from_prev),
+                            wait: p.wait,
+                            acquire: p.acquire.clone(),
+                            release: p.release.clone(),
                         })
                         .collect(),
                 })
@@ -238,8 +290,17 @@ impl Solution {
         let err = |message: String| SolutionError::Format { path: origin.to_path_buf(), message };
         let de = &mut serde_json::Deserializer::from_str(text);
         let f: FileSolution = serde_path_to_error::deserialize(de).map_err(|e| err(format!("{}: {}", e.path(), e.inner())))?;
-        if f.format != SOLUTION_FORMAT {
-            return Err(err(format!("format: expected \"{SOLUTION_FORMAT}\", found \"{}\"", f.format)));
+        if f.format != SOLUTION_FORMAT && f.format != SOLUTION_FORMAT_V1 {
+            return Err(err(format!("format: expected \"{SOLUTION_FORMAT}\" (or \"{SOLUTION_FORMAT_V1}\"), found \"{}\"", f.format)));
+        }
+        let zones: Vec<&str> = f.interlocks.iter().map(|z| z.zone.as_str()).collect();
+        for (i, z) in f.interlocks.iter().enumerate() {
+            if zones[..i].contains(&z.zone.as_str()) {
+                return Err(err(format!("interlocks[{i}].zone: \"{}\" is listed twice", z.zone)));
+            }
+            if z.robots.len() < 2 {
+                return Err(err(format!("interlocks[{i}] ({}): a zone needs at least two robots", z.zone)));
+            }
         }
         let mut robots = Vec::with_capacity(f.robots.len());
         for (ri, r) in f.robots.into_iter().enumerate() {
@@ -249,11 +310,22 @@ impl Solution {
                 let kind = match (p.kind.as_str(), p.target) {
                     ("home", None) => PointKind::Home,
                     ("via", None) => PointKind::Via,
+                    ("blend", _) => {
+                        return Err(err(format!("{at}.kind: blend points (passed without stopping) are not supported: takt's motion model stops at every path point")))
+                    }
                     ("target", Some(id)) => PointKind::Target(id),
                     ("target", None) => return Err(err(format!("{at}: a target point needs \"target\""))),
                     ("home" | "via", Some(_)) => return Err(err(format!("{at}: only target points have \"target\""))),
-                    (k, _) => return Err(err(format!("{at}.kind: unknown kind \"{k}\" (expected home, target or via)"))),
+                    (k, _) => return Err(err(format!("{at}.kind: unknown kind \"{k}\" (expected home, target, via or blend)"))),
                 };
+                if !(p.wait.is_finite() && p.wait >= 0.0) {
+                    return Err(err(format!("{at}.wait: {} must be a non-negative number of seconds", p.wait)));
+                }
+                for (field, list) in [("acquire", &p.acquire), ("release", &p.release)] {
+                    if let Some((k, z)) = list.iter().enumerate().find(|(_, z)| !zones.contains(&z.as_str())) {
+                        return Err(err(format!("{at}.{field}[{k}]: unknown zone \"{z}\" (not in interlocks)")));
+                    }
+                }
                 if let Some(j) = p.joints.iter().position(|v| !v.is_finite()) {
                     return Err(err(format!("{at}.joints[{j}]: not a finite number")));
                 }
@@ -263,7 +335,7 @@ impl Solution {
                     (_, Some(t)) => return Err(err(format!("{at}.time_from_prev: {t} must be a non-negative number"))),
                     (_, None) => return Err(err(format!("{at}: time_from_prev is missing"))),
                 };
-                path.push(PathPoint { kind, joints: joints_from_deg(p.joints), time_from_prev });
+                path.push(PathPoint { kind, joints: joints_from_deg(p.joints), time_from_prev, wait: p.wait, acquire: p.acquire, release: p.release });
             }
             robots.push(RobotPath { name: r.name, motion_time: r.motion_time, busy_time: r.busy_time, targets: r.targets, path });
         }
@@ -277,6 +349,7 @@ impl Solution {
             collision_free: f.collision_free,
             metric: f.metric,
             robots,
+            interlocks: f.interlocks,
             solver: f.solver,
         })
     }
@@ -307,16 +380,17 @@ mod tests {
             total_motion: 2.0,
             metric: None,
             collision_free: false,
+            interlocks: Vec::new(),
             robots: vec![RobotPath {
                 name: "R1".into(),
                 motion_time: 1.0,
                 busy_time: 1.0,
                 targets: vec!["W1".into()],
                 path: vec![
-                    PathPoint { kind: PointKind::Home, joints: [0.0, 0.0, 0.0, 0.0, -1.0, 0.0], time_from_prev: 0.0 },
-                    PathPoint { kind: PointKind::Target("W1".into()), joints: [0.1; 6], time_from_prev: 0.5 },
-                    PathPoint { kind: PointKind::Via, joints: [0.2; 6], time_from_prev: 0.25 },
-                    PathPoint { kind: PointKind::Home, joints: [0.0, 0.0, 0.0, 0.0, -1.0, 0.0], time_from_prev: 0.25 },
+                    PathPoint::new(PointKind::Home, [0.0, 0.0, 0.0, 0.0, -1.0, 0.0], 0.0),
+                    PathPoint::new(PointKind::Target("W1".into()), [0.1; 6], 0.5),
+                    PathPoint::new(PointKind::Via, [0.2; 6], 0.25),
+                    PathPoint::new(PointKind::Home, [0.0, 0.0, 0.0, 0.0, -1.0, 0.0], 0.25),
                 ],
             }],
             solver: SolverInfo { name: "takt".into(), seed: 1, seconds: 0.1, iterations: 10, roadmaps_from_cache: None, planned_segments: None },

@@ -74,7 +74,7 @@ fn with_vias(cell: &Cell, sol: &Solution, n: usize) -> Solution {
             for k in 1..=n {
                 let f = k as f64 / (n + 1) as f64;
                 let q: Joints = std::array::from_fn(|j| w[0].joints[j] + f * (w[1].joints[j] - w[0].joints[j]));
-                path.push(PathPoint { kind: PointKind::Via, joints: q, time_from_prev: 0.0 });
+                path.push(PathPoint::new(PointKind::Via, q, 0.0));
             }
             path.push(w[1].clone());
         }
@@ -272,7 +272,7 @@ fn a_split_part_meeting_another_robots_program_is_refused() {
     // A second FANUC robot named like F1's first part, staying home.
     let mut other = CellRobot::from_model_name("F1_1", "fanuc-r2000ic-165f", Path::new(".")).unwrap();
     other.base = Pose::from_xyz_wpr([0.0, 2500.0, 0.0], [0.0, 0.0, -90.0]);
-    let home = PathPoint { kind: PointKind::Home, joints: other.home, time_from_prev: 0.0 };
+    let home = PathPoint::new(PointKind::Home, other.home, 0.0);
     sol.robots.push(RobotPath { name: other.name.clone(), motion_time: 0.0, busy_time: 0.0, targets: vec![], path: vec![home] });
     cell.robots.push(other);
     let e = export(&cell, &sol, Format::FanucLs, &ls_options(LsPositions::Joint)).unwrap_err();

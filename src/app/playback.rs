@@ -14,6 +14,8 @@ pub enum Activity {
     Motion,
     /// At a target, for its process time.
     Process,
+    /// Standing at a path point for a planned interlock wait.
+    Wait,
     /// Done, waiting at home for the cycle to end.
     Idle,
 }
@@ -89,6 +91,10 @@ impl Timeline {
                         t += process;
                     }
                 }
+                if p.wait > 0.0 {
+                    spans.push(Span { start: t, end: t + p.wait, activity: Activity::Wait, from: p.joints, to: p.joints, target: None });
+                    t += p.wait;
+                }
                 prev = p.joints;
             }
             cycle = cycle.max(t);
@@ -122,7 +128,7 @@ impl RobotTimeline {
         let s = &self.spans[i];
         match s.activity {
             Activity::Motion => self.model.interpolate(&s.from, &s.to, t - s.start),
-            Activity::Process | Activity::Idle => s.to,
+            Activity::Process | Activity::Wait | Activity::Idle => s.to,
         }
     }
 
@@ -192,13 +198,13 @@ mod tests {
         q[0] += 0.5;
         let id = cell.targets[0].id.clone();
         let path = vec![
-            PathPoint { kind: PointKind::Home, joints: home, time_from_prev: 0.0 },
-            PathPoint { kind: PointKind::Target(id.clone()), joints: q, time_from_prev: 1.0 },
-            PathPoint { kind: PointKind::Home, joints: home, time_from_prev: 1.0 },
+            PathPoint::new(PointKind::Home, home, 0.0),
+            PathPoint::new(PointKind::Target(id.clone()), q, 1.0),
+            PathPoint::new(PointKind::Home, home, 1.0),
         ];
         let mut robots = vec![RobotPath { name: cell.robots[0].name.clone(), motion_time: 2.0, busy_time: 2.0, targets: vec![id], path }];
         for r in &cell.robots[1..] {
-            robots.push(RobotPath { name: r.name.clone(), motion_time: 0.0, busy_time: 0.0, targets: vec![], path: vec![PathPoint { kind: PointKind::Home, joints: r.home, time_from_prev: 0.0 }] });
+            robots.push(RobotPath { name: r.name.clone(), motion_time: 0.0, busy_time: 0.0, targets: vec![], path: vec![PathPoint::new(PointKind::Home, r.home, 0.0)] });
         }
         Solution {
             cell: cell.name.clone(),
@@ -210,6 +216,7 @@ mod tests {
             collision_free: false,
             metric: None,
             robots,
+            interlocks: Vec::new(),
             solver: SolverInfo { name: "test".into(), seed: 1, seconds: 0.0, iterations: 0, roadmaps_from_cache: None, planned_segments: None },
         }
     }

@@ -50,6 +50,7 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
         let mut motion = Vec::new();
         let mut process = Vec::new();
         let mut idle = Vec::new();
+        let mut wait = Vec::new();
         // Consecutive motions alternate between two shades instead of being outlined
         // (outlines are thin feathered strips: costly on a CPU renderer, busy to read).
         let shades = [base, base.gamma_multiply(0.72)];
@@ -67,6 +68,8 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
                     motions += 1;
                 }
                 Activity::Process => process.push(bar.name(format!("{} at {}", cell.robots[rt.robot].name, s.target.as_deref().unwrap_or("?"))).fill(base.gamma_multiply(0.45)).stroke(Stroke::new(1.0, base))),
+                // Waits for a zone: hatched-looking dark bars with the robot's outline.
+                Activity::Wait => wait.push(bar.name(format!("{} waits for a zone", cell.robots[rt.robot].name)).fill(Color32::from_rgb(150, 40, 40).gamma_multiply(0.6)).stroke(Stroke::new(1.0, base))),
                 Activity::Idle => idle.push(bar.name(format!("{} idle", cell.robots[rt.robot].name)).fill(Color32::from_gray(70).gamma_multiply(0.5)).stroke(Stroke::NONE)),
             }
         }
@@ -74,6 +77,7 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
         charts.push(BarChart::new(format!("{name} motion"), motion).color(base));
         charts.push(BarChart::new(format!("{name} process"), process).color(base.gamma_multiply(0.45)));
         charts.push(BarChart::new(format!("{name} idle"), idle).color(Color32::from_gray(90)));
+        charts.push(BarChart::new(format!("{name} wait"), wait).color(Color32::from_rgb(150, 40, 40)));
     }
     let names: Vec<String> = cell.robots.iter().map(|r| r.name.clone()).collect();
     let slowest = solution.robots.iter().enumerate().max_by(|a, b| a.1.busy_time.total_cmp(&b.1.busy_time)).map(|(i, _)| i);

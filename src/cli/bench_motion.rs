@@ -59,8 +59,10 @@ pub fn run(cell_path: &Path, sol_path: &Path, metric: Option<&str>, grid: usize)
                 process += cell.target_index(id).map_or(0.0, |k| cell.targets[k].process_time);
             }
         }
-        let busy = motion + process;
-        let ref_busy = ref_motion + process;
+        // Planned interlock waits are part of the busy time under either model.
+        let waits: f64 = rp.path.iter().map(|p| p.wait).sum();
+        let busy = motion + process + waits;
+        let ref_busy = ref_motion + process + waits;
         cycle = cycle.max(busy);
         ref_cycle = ref_cycle.max(ref_busy);
         file_cycle = file_cycle.max(rp.busy_time);
@@ -74,6 +76,7 @@ pub fn run(cell_path: &Path, sol_path: &Path, metric: Option<&str>, grid: usize)
             },
             "segments": segments,
             "process_time": process,
+            "wait_time": waits,
             "motion_time": motion,
             "reference_motion_time": ref_motion,
             "busy_time": busy,

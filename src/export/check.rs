@@ -136,12 +136,13 @@ mod tests {
             collision_free: false,
             metric: None,
             robots: vec![RobotPath { name: name.into(), motion_time: 0.0, busy_time: 0.0, targets: vec!["W1".into()], path: points }],
+            interlocks: Vec::new(),
             solver: SolverInfo { name: "takt".into(), seed: 1, seconds: 0.0, iterations: 0, roadmaps_from_cache: None, planned_segments: None },
         }
     }
 
     fn point(kind: PointKind, joints: Joints) -> PathPoint {
-        PathPoint { kind, joints, time_from_prev: 0.1 }
+        PathPoint::new(kind, joints, 0.1)
     }
 
     #[test]

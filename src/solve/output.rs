@@ -34,10 +34,10 @@ pub fn solution_with_paths(
         .map(|(r, route)| {
             let home = cell.robots[r].home;
             let model = inst.cost.model(r);
-            let mut path = vec![PathPoint { kind: PointKind::Home, joints: home, time_from_prev: 0.0 }];
+            let mut path = vec![PathPoint::new(PointKind::Home, home, 0.0)];
             let push = |path: &mut Vec<PathPoint>, kind: PointKind, joints: Joints| {
                 let t = model.time(&path.last().expect("starts at home").joints, &joints);
-                path.push(PathPoint { kind, joints, time_from_prev: t });
+                path.push(PathPoint::new(kind, joints, t));
             };
             let mut prev = 0;
             let mut step = |path: &mut Vec<PathPoint>, to: NodeId, kind: PointKind| {
@@ -77,6 +77,7 @@ pub fn solution_with_paths(
         collision_free,
         metric: Some(cell.settings.metric),
         robots,
+        interlocks: Vec::new(),
         solver,
     }
 }
