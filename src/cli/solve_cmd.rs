@@ -95,6 +95,10 @@ fn finish(a: &SolveArgs, solution: &crate::solution::Solution, header: &[String]
         "cycle time {:.3} s, total motion {:.3} s, objective {:.4} (alpha {}, beta {}); {closing}",
         solution.cycle_time, solution.total_motion, solution.objective, solution.alpha, solution.beta
     ));
+    if let Some(m) = solution.metric {
+        // Say which clock the figures are on, and that its limits may be assumed ones.
+        out(&format!("times: metric {m} — {}; `takt robots` says where the joint limits come from", m.describe()));
+    }
     if let Some(path) = &a.out {
         out(&format!("wrote {}", path.display()));
     }
