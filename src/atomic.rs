@@ -22,7 +22,15 @@ pub(crate) fn write_replacing(path: &Path, bytes: &[u8], backup: bool) -> io::Re
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the path names no file"))?
         .to_string_lossy()
         .into_owned();
-    let existing = fs::metadata(&target).ok().filter(|m| m.is_file());
+    let existing = match fs::metadata(&target) {
+        Ok(m) if m.is_file() => Some(m),
+        // A FIFO, device, socket or folder is never replaced by a regular file.
+        Ok(m) => {
+            let what = if m.is_dir() { "a folder" } else { "not a regular file (a pipe, device or socket)" };
+            return Err(io::Error::new(io::ErrorKind::InvalidInput, format!("{} is {what}: refusing to replace it", target.display())));
+        }
+        Err(_) => None,
+    };
 
     let tmp = temp_path(&dir, &name);
     let result = (|| {
@@ -44,6 +52,22 @@ pub(crate) fn write_replacing(path: &Path, bytes: &[u8], backup: bool) -> io::Re
         let _ = fs::remove_file(&tmp);
     }
     result
+}
+
+/// `Err` saying why `out` cannot be a command's output file: it is one of the
+/// command's `inputs` (the same file, through any path or link — a command must not
+/// overwrite what it reads), or it exists and is not a regular file (a pipe, device,
+/// socket or folder is never replaced). Checked before the work starts.
+pub(crate) fn check_output(out: &Path, inputs: &[&Path]) -> Result<(), String> {
+    let Ok(out_real) = fs::canonicalize(out) else { return Ok(()) }; // does not exist yet
+    if inputs.iter().any(|input| fs::canonicalize(input).is_ok_and(|p| p == out_real)) {
+        return Err(format!("{} is also an input of this command: refusing to overwrite it (choose another output file)", out.display()));
+    }
+    match fs::metadata(&out_real) {
+        Ok(m) if m.is_dir() => Err(format!("{} is a folder, not a file", out.display())),
+        Ok(m) if !m.is_file() => Err(format!("{} is not a regular file (a pipe, device or socket): refusing to replace it", out.display())),
+        _ => Ok(()),
+    }
 }
 
 /// Makes `<target>.bak` a copy of `target` (a hard link where the file system allows),

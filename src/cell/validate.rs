@@ -16,6 +16,10 @@ use crate::robot::RobotModel;
 use std::collections::HashMap;
 use std::f64::consts::TAU;
 
+/// The longest solve budget a cell may ask for (30 days; the solver's own limit,
+/// `solve::stop::MAX_BUDGET_SECONDS`, which the cell layer cannot import).
+const MAX_SETTINGS_SECONDS: f64 = 30.0 * 86_400.0;
+
 /// Largest spin step (radians): one full turn, with rounding slack.
 const MAX_SPIN_STEP: f64 = TAU * (1.0 + 1e-12);
 
@@ -237,6 +241,8 @@ fn check_settings(s: &Settings, report: &mut Report) {
         report.push("settings.seconds", not_finite(s.seconds));
     } else if s.seconds <= 0.0 {
         report.push("settings.seconds", format!("must be more than 0 (found {} s)", num(s.seconds)));
+    } else if s.seconds > MAX_SETTINGS_SECONDS {
+        report.push("settings.seconds", format!("must be at most {} s, 30 days (found {} s)", num(MAX_SETTINGS_SECONDS), num(s.seconds)));
     }
     // The corridor must hold the gun tip (10 mm radius, 100 mm long: the collision
     // module's TIP_RADIUS and TOOL_STANDOFF) and stay a local rule (≤ 1 m).

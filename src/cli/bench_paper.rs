@@ -209,9 +209,9 @@ pub fn run(a: &PaperArgs) -> Result<(), CliError> {
 
 /// Checks the arguments and loads the cells.
 fn validate(a: &PaperArgs) -> Result<Settings, CliError> {
-    if !(a.seconds.is_finite() && a.seconds > 0.0) {
-        return Err(CliError::bad_input(format!("--seconds: {} must be a positive number", a.seconds)));
-    }
+    crate::solve::stop::check_budget(a.seconds, true).map_err(|e| CliError::bad_input(format!("--seconds: {e}")))?;
+    crate::solve::stop::check_threads(a.threads).map_err(|e| CliError::bad_input(format!("--threads: {e}")))?;
+    crate::solve::stop::check_threads(a.jobs).map_err(|e| CliError::bad_input(format!("--jobs: {e}")))?;
     let metric_override: Option<crate::motion::Metric> = match &a.metric {
         Some(name) => Some(name.parse().map_err(|e: String| CliError::bad_input(format!("--metric: {e}")))?),
         None => None,

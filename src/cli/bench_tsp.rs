@@ -25,12 +25,9 @@ fn weights(objective: &str) -> Result<Weights, CliError> {
     }
 }
 
-fn check_seconds(seconds: f64) -> Result<(), CliError> {
-    if seconds.is_finite() && seconds >= 0.0 {
-        Ok(())
-    } else {
-        Err(CliError::bad_input(format!("--seconds: expected a non-negative number of seconds, got {seconds}")))
-    }
+fn check_seconds(seconds: f64, threads: usize) -> Result<(), CliError> {
+    crate::solve::stop::check_budget(seconds, false).map_err(|e| CliError::bad_input(format!("--seconds: {e}")))?;
+    crate::solve::stop::check_threads(threads).map_err(|e| CliError::bad_input(format!("--threads: {e}")))
 }
 
 fn options(seed: u64, threads: usize) -> SolverOptions {
@@ -45,7 +42,7 @@ fn options(seed: u64, threads: usize) -> SolverOptions {
 /// is refused. `seconds` in the output is the solver's wall time.
 pub fn mtsp(file: &Path, salesmen: usize, objective: &str, seconds: f64, seed: u64, threads: usize, iterations: Option<u64>) -> Result<(), CliError> {
     let w = weights(objective)?;
-    check_seconds(seconds)?;
+    check_seconds(seconds, threads)?;
     let data = bench::read(file).map_err(|e| CliError::bad_input(e.to_string()))?;
     let inst = instances::mtsp(&data, (salesmen > 0).then_some(salesmen)).map_err(|e| CliError::bad_input(e.to_string()))?;
     let stop = Stop::after(seconds).with_iterations(iterations);
@@ -70,7 +67,7 @@ pub fn mtsp(file: &Path, salesmen: usize, objective: &str, seconds: f64, seed: u
 /// `{"instance", "cost", "tour", "seconds", "seed"}` (`cost` an integer, `tour` the
 /// 1-based nodes, one per set, in visiting order).
 pub fn gtsp(file: &Path, seconds: f64, seed: u64, threads: usize, iterations: Option<u64>) -> Result<(), CliError> {
-    check_seconds(seconds)?;
+    check_seconds(seconds, threads)?;
     let data = bench::read(file).map_err(|e| CliError::bad_input(e.to_string()))?;
     let inst = instances::gtsp(&data).map_err(|e| CliError::bad_input(e.to_string()))?;
     let stop = Stop::after(seconds).with_iterations(iterations);

@@ -187,7 +187,7 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
         /// Image size in pixels, WIDTHxHEIGHT.
-        #[arg(long, default_value = "1600x900")]
+        #[arg(long, default_value = "1600x900", allow_hyphen_values = true)]
         size: String,
         /// View: iso, top, front or side.
         #[arg(long, default_value = "iso")]

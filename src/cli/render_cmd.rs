@@ -44,6 +44,9 @@ fn render_error(e: RenderError) -> CliError {
 pub fn render(args: &RenderArgs<'_>) -> Result<(), CliError> {
     let size = parse_size(args.size).map_err(|e| CliError::bad_input(format!("--size: {e}")))?;
     let view: ViewPreset = args.view.parse().map_err(|e: String| CliError::bad_input(format!("--view: {e}")))?;
+    let mut inputs = vec![args.cell];
+    inputs.extend(args.solution);
+    crate::atomic::check_output(args.out, &inputs).map_err(|e| CliError::bad_input(format!("--out: {e}")))?;
     // Unreachable targets are drawn too (grey): a snapshot shows what is wrong.
     let cell = Cell::load(args.cell).map_err(cell_error)?;
     let solution = match args.solution {

@@ -53,7 +53,13 @@ pub fn run(a: SolveArgs) -> Result<(), CliError> {
     let kind = SolverKind::from_name(&a.solver).ok_or_else(|| CliError::bad_input(format!("--solver: unknown solver '{}' (expected takt or paper-ga)", a.solver)))?;
     check_number("alpha", a.alpha, false)?;
     check_number("beta", a.beta, false)?;
-    check_number("seconds", a.seconds, true)?;
+    if let Some(x) = a.seconds {
+        crate::solve::stop::check_budget(x, true).map_err(|e| CliError::bad_input(format!("--seconds: {e}")))?;
+    }
+    crate::solve::stop::check_threads(a.threads).map_err(|e| CliError::bad_input(format!("--threads: {e}")))?;
+    if let Some(out) = &a.out {
+        crate::atomic::check_output(out, &[&a.cell]).map_err(|e| CliError::bad_input(format!("--out: {e}")))?;
+    }
     let cell = load_checked(&a.cell)?;
     let weights = Weights { alpha: a.alpha.unwrap_or(cell.settings.alpha), beta: a.beta.unwrap_or(cell.settings.beta) };
     if weights.alpha + weights.beta <= 0.0 {

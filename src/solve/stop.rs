@@ -4,6 +4,35 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+/// The longest time budget accepted anywhere (seconds: 30 days). Longer budgets are
+/// refused where they are read, naming this limit.
+pub const MAX_BUDGET_SECONDS: f64 = 30.0 * 86_400.0;
+
+/// The most search threads accepted (`--threads`, `--jobs`).
+pub const MAX_THREADS: usize = 256;
+
+/// `Ok` when `seconds` is a budget the solvers accept: finite, ≥ 0 (> 0 when
+/// `positive`), at most [`MAX_BUDGET_SECONDS`]; else what is wrong, for a message that
+/// names the field.
+pub fn check_budget(seconds: f64, positive: bool) -> Result<(), String> {
+    if !seconds.is_finite() || seconds < 0.0 || (positive && seconds == 0.0) {
+        let what = if positive { "a positive number of seconds" } else { "a non-negative number of seconds" };
+        return Err(format!("{seconds} must be {what}"));
+    }
+    if seconds > MAX_BUDGET_SECONDS {
+        return Err(format!("{seconds} s is more than the longest budget accepted, {MAX_BUDGET_SECONDS} s (30 days)"));
+    }
+    Ok(())
+}
+
+/// `Ok` when `n` threads (0 = all cores) can be started; else what is wrong.
+pub fn check_threads(n: usize) -> Result<(), String> {
+    if n > MAX_THREADS {
+        return Err(format!("{n} is more than the most threads accepted, {MAX_THREADS}"));
+    }
+    Ok(())
+}
+
 /// Stop on a deadline, an iteration count or a cancel flag, whichever comes first.
 #[derive(Clone, Debug, Default)]
 pub struct Stop {
@@ -18,7 +47,10 @@ pub struct Stop {
 impl Stop {
     /// Stop after `seconds` of wall time from now.
     pub fn after(seconds: f64) -> Self {
-        Stop { deadline: Some(Instant::now() + Duration::from_secs_f64(seconds.max(0.0))), ..Default::default() }
+        // Budgets are checked where they are read; clamp anyway so that no value panics.
+        let budget = if seconds.is_nan() { 0.0 } else { seconds.clamp(0.0, MAX_BUDGET_SECONDS) };
+        let now = Instant::now();
+        Stop { deadline: Some(now.checked_add(Duration::from_secs_f64(budget)).unwrap_or(now)), ..Default::default() }
     }
 
     /// Stop after `n` iterations.
