@@ -92,3 +92,76 @@ fn a_negative_size_is_named() {
     refused(&takt(&["render", CELL, "--out", out.to_str().unwrap(), "--size", "-5x10"]), &["--size"]);
     assert!(!out.exists());
 }
+
+/// A URDF variant of the built-in FANUC written next to nothing else (no meshes).
+fn urdf_variant(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> String {
+    let text = std::fs::read_to_string("assets/robots/fanuc-r2000ic-165f.urdf").unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, edit(text)).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+const J6_LIMIT: &str = r#"<limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="4.537856055185257"/>"#;
+
+#[test]
+fn urdfs_that_would_hang_or_overflow_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let pose = ["--pose", "1500,0,1200,180,0,0"];
+    // A detached part of the tree closed on itself (fixed joints A → B → A, C under A).
+    let cycle = urdf_variant(dir.path(), "cycle.urdf", |t| {
+        t.replace(
+            "</robot>",
+            r#"<link name="A"/><link name="B"/><link name="C"/>
+  <joint name="ab" type="fixed"><parent link="A"/><child link="B"/></joint>
+  <joint name="ba" type="fixed"><parent link="B"/><child link="A"/></joint>
+  <joint name="ac" type="fixed"><parent link="A"/><child link="C"/></joint>
+</robot>"#,
+        )
+    });
+    let mut args = vec!["ik", cycle.as_str()];
+    args.extend(pose);
+    refused(&takt(&args), &["cycle"]);
+    // Elements nested 100,000 deep (the XML parser recurses per level).
+    let deep = urdf_variant(dir.path(), "deep.urdf", |t| t.replacen("<link name=\"link_1\">", &format!("<link name=\"link_1\">{}{}", "<a>".repeat(100_000), "</a>".repeat(100_000)), 1));
+    let mut args = vec!["ik", deep.as_str()];
+    args.extend(pose);
+    refused(&takt(&args), &["nest"]);
+    // Limits of ±1e300 (the IK enumerates extra turns within the limits).
+    let wide = urdf_variant(dir.path(), "wide.urdf", |t| t.replace(J6_LIMIT, r#"<limit lower="-1e300" upper="1e300" effort="0" velocity="4.5"/>"#));
+    let mut args = vec!["ik", wide.as_str()];
+    args.extend(pose);
+    refused(&takt(&args), &["joint_6", "turns"]);
+    // A speed of 1e-308 rad/s (times would overflow to infinity).
+    let slow = urdf_variant(dir.path(), "slow.urdf", |t| t.replace(J6_LIMIT, r#"<limit lower="-6.28" upper="6.28" effort="0" velocity="1e-308"/>"#));
+    let mut args = vec!["ik", slow.as_str()];
+    args.extend(pose);
+    refused(&takt(&args), &["joint_6", "velocity"]);
+}
+
+#[test]
+fn a_spin_step_too_fine_to_sample_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(CELL).unwrap()).unwrap();
+    doc["targets"][0]["spin_step"] = serde_json::json!(1e-7);
+    let p = dir.path().join("c.cell.json");
+    std::fs::write(&p, doc.to_string()).unwrap();
+    refused(&takt(&["validate", p.to_str().unwrap()]), &["spin_step", "0.1°"]);
+}
+
+#[test]
+fn tsplib_sizes_beyond_memory_and_a_node_twice_in_one_set_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let huge = dir.path().join("huge.tsp");
+    std::fs::write(&huge, "NAME : huge\nTYPE : TSP\nDIMENSION : 1000000000000\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\nEOF\n").unwrap();
+    refused(&takt(&["bench", "mtsp", huge.to_str().unwrap(), "--salesmen", "2", "--seconds", "1"]), &["DIMENSION", "1000000"]);
+    let sets = dir.path().join("sets.gtsp");
+    std::fs::write(&sets, "NAME : s\nTYPE : GTSP\nDIMENSION : 3\nGTSP_SETS : 1000000000000000\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nEOF\n").unwrap();
+    refused(&takt(&["bench", "gtsp", sets.to_str().unwrap(), "--seconds", "1"]), &["GTSP_SETS"]);
+    let twice = dir.path().join("twice.gtsp");
+    std::fs::write(
+        &twice,
+        "NAME : t\nTYPE : GTSP\nDIMENSION : 3\nGTSP_SETS : 2\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nGTSP_SET_SECTION\n1 1 1 -1\n2 2 3 -1\nEOF\n",
+    )
+    .unwrap();
+    refused(&takt(&["bench", "gtsp", twice.to_str().unwrap(), "--seconds", "1"]), &["listed twice in set 1"]);
+}

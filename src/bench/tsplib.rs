@@ -118,7 +118,7 @@ pub enum ReadErrorKind {
         dimension: usize,
     },
     /// A node that is in two sets.
-    #[error("node {node} is in set {first} and in set {second}")]
+    #[error("{}", if first == second { format!("node {node} is listed twice in set {first}") } else { format!("node {node} is in set {first} and in set {second}") })]
     NodeInTwoSets {
         /// The node (1-based).
         node: usize,
@@ -297,6 +297,10 @@ const SUPPORTED_FORMATS: &str =
 
 /// Largest node count for which a full distance matrix is built (1 GiB of `i32`).
 pub const MAX_MATRIX_NODES: usize = 16_384;
+
+/// The most nodes (and sets) a file may declare: beyond, the allocations alone would
+/// exhaust the memory of a workstation before a single coordinate is read.
+pub const MAX_NODES: usize = 1_000_000;
 
 /// A benchmark file, read: a TSPLIB TSP/GTSP file or a Set-I mTSP file.
 #[derive(Clone, Debug)]
@@ -687,8 +691,8 @@ impl<'a> Parser<'a> {
                         return Err(self.err(line, ReadErrorKind::Duplicate("DIMENSION".into())));
                     }
                     let d = integer(path, line, value, || "DIMENSION".into())?;
-                    if d < 1 {
-                        return Err(self.err(line, ReadErrorKind::Unusable(format!("DIMENSION {d}: must be at least 1"))));
+                    if d < 1 || d as u64 > MAX_NODES as u64 {
+                        return Err(self.err(line, ReadErrorKind::Unusable(format!("DIMENSION {d}: must be from 1 to {MAX_NODES}"))));
                     }
                     dimension = Some(d as usize);
                 }
@@ -697,8 +701,8 @@ impl<'a> Parser<'a> {
                         return Err(self.err(line, ReadErrorKind::Duplicate("GTSP_SETS".into())));
                     }
                     let m = integer(path, line, value, || "GTSP_SETS".into())?;
-                    if m < 1 {
-                        return Err(self.err(line, ReadErrorKind::Unusable(format!("GTSP_SETS {m}: must be at least 1"))));
+                    if m < 1 || m as u64 > MAX_NODES as u64 {
+                        return Err(self.err(line, ReadErrorKind::Unusable(format!("GTSP_SETS {m}: must be from 1 to {MAX_NODES}"))));
                     }
                     n_sets = Some(m as usize);
                 }

@@ -20,6 +20,9 @@ use std::f64::consts::TAU;
 /// `solve::stop::MAX_BUDGET_SECONDS`, which the cell layer cannot import).
 const MAX_SETTINGS_SECONDS: f64 = 30.0 * 86_400.0;
 
+/// The finest spin step accepted (0.1°, so at most 3,600 samples about an axis).
+const MIN_SPIN_STEP: f64 = 0.1 * std::f64::consts::PI / 180.0;
+
 /// Largest spin step (radians): one full turn, with rounding slack.
 const MAX_SPIN_STEP: f64 = TAU * (1.0 + 1e-12);
 
@@ -160,8 +163,9 @@ fn check_targets(targets: &[&Target], robot_names: &[&str], from: usize, report:
         if let Some(step) = t.spin_step {
             if !step.is_finite() {
                 report.push(format!("{loc}.spin_step"), not_finite(step));
-            } else if step <= 0.0 || step > MAX_SPIN_STEP {
-                report.push(format!("{loc}.spin_step"), format!("must be more than 0° and at most 360° (found {}°)", num(step.to_degrees())));
+            } else if step < MIN_SPIN_STEP || step > MAX_SPIN_STEP {
+                // Every step is an IK candidate: below 0.1° a target would have thousands.
+                report.push(format!("{loc}.spin_step"), format!("must be from 0.1° to 360° (found {}°)", num(step.to_degrees())));
             }
         }
     }

@@ -47,6 +47,9 @@ pub fn load_urdf(path: &Path, options: &UrdfOptions) -> Result<UrdfChain, RobotE
 /// Parses URDF text; `origin` names it in messages and `mesh_dir` resolves mesh paths.
 pub fn parse_urdf(text: &str, origin: &Path, mesh_dir: &Path, options: &UrdfOptions) -> Result<UrdfChain, RobotError> {
     let chain_err = |message: String| RobotError::Chain { path: origin.to_path_buf(), message };
+    // The XML parser recurses per nesting level: a deep file would overflow the stack,
+    // which no catch_unwind survives, so depth is bounded before parsing.
+    check_nesting(text).map_err(|message| RobotError::Urdf { path: origin.to_path_buf(), message })?;
     // urdf-rs (through its XML parser) may panic on some malformed inputs.
     let robot = std::panic::catch_unwind(|| urdf_rs::read_from_string(text))
         .map_err(|_| RobotError::Urdf { path: origin.to_path_buf(), message: "the XML parser failed on this file".into() })?
@@ -62,6 +65,19 @@ pub fn parse_urdf(text: &str, origin: &Path, mesh_dir: &Path, options: &UrdfOpti
         }
         if parent_joint.insert(j.child.link.as_str(), ji).is_some() {
             return Err(chain_err(format!("link '{}' has two parent joints", j.child.link)));
+        }
+    }
+    // Every walk towards the root must end: a cycle of joints (a part of the tree
+    // detached from the root and closed on itself) would make it loop forever.
+    for l in &robot.links {
+        let mut cur = l.name.as_str();
+        let mut steps = 0;
+        while let Some(&ji) = parent_joint.get(cur) {
+            cur = robot.joints[ji].parent.link.as_str();
+            steps += 1;
+            if steps > robot.joints.len() {
+                return Err(chain_err(format!("the joints form a cycle through link '{}' (a URDF is a tree)", l.name)));
+            }
         }
     }
     let roots: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).filter(|n| !parent_joint.contains_key(n)).collect();
@@ -111,8 +127,17 @@ pub fn parse_urdf(text: &str, origin: &Path, mesh_dir: &Path, options: &UrdfOpti
                 if !(l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper) {
                     return Err(chain_err(format!("joint '{}': limits lower={} upper={} are not a valid range", j.name, l.lower, l.upper)));
                 }
-                if !(l.velocity.is_finite() && l.velocity > 0.0) {
-                    return Err(chain_err(format!("joint '{}': velocity limit {} must be a positive number", j.name, l.velocity)));
+                if l.lower.abs().max(l.upper.abs()) > MAX_JOINT_LIMIT {
+                    return Err(chain_err(format!(
+                        "joint '{}': limits lower={} upper={} rad reach beyond ±{MAX_JOINT_LIMIT:.1} rad (±10 turns), more than any arm's joint",
+                        j.name, l.lower, l.upper
+                    )));
+                }
+                if !(l.velocity.is_finite() && (MIN_JOINT_SPEED..=MAX_JOINT_SPEED).contains(&l.velocity)) {
+                    return Err(chain_err(format!(
+                        "joint '{}': velocity limit {} rad/s must be a number from {MIN_JOINT_SPEED} to {MAX_JOINT_SPEED} rad/s",
+                        j.name, l.velocity
+                    )));
                 }
                 joints.push((j.name.clone(), l.lower, l.upper, l.velocity));
                 Some((joints.len() - 1, axis.normalize()))
@@ -173,6 +198,61 @@ pub fn parse_urdf(text: &str, origin: &Path, mesh_dir: &Path, options: &UrdfOpti
 
     let joints: [(String, f64, f64, f64); 6] = joints.try_into().expect("six joints checked above");
     Ok(UrdfChain { name: robot.name.clone(), links, steps, joints, step_names })
+}
+
+/// Joint limits beyond ±10 turns are refused (no arm has them; the IK enumerates turns).
+const MAX_JOINT_LIMIT: f64 = 20.0 * std::f64::consts::PI;
+/// Joint speeds accepted, rad/s (0.06°/s to 57,000°/s): outside, times lose meaning.
+const MIN_JOINT_SPEED: f64 = 1e-3;
+/// See [`MIN_JOINT_SPEED`].
+const MAX_JOINT_SPEED: f64 = 1e3;
+/// The deepest element nesting accepted in a URDF (real ones nest about 5 deep).
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// `Err` when the XML's elements nest deeper than [`MAX_XML_DEPTH`]: a cheap scan of
+/// tags (comments, declarations and quoted attribute values skipped) that runs before
+/// the recursive parser.
+fn check_nesting(text: &str) -> Result<(), String> {
+    let b = text.as_bytes();
+    let (mut i, mut depth, mut line) = (0usize, 0usize, 1usize);
+    while i < b.len() {
+        match b[i] {
+            b'\n' => line += 1,
+            b'<' if b[i..].starts_with(b"<!--") => {
+                let end = text[i..].find("-->").map_or(b.len(), |k| i + k + 3);
+                line += text[i..end].matches('\n').count();
+                i = end;
+                continue;
+            }
+            b'<' if matches!(b.get(i + 1), Some(b'?' | b'!')) => {}
+            b'<' if b.get(i + 1) == Some(&b'/') => depth = depth.saturating_sub(1),
+            b'<' => {
+                // An opening tag: find its end outside quotes; `/>` closes it at once.
+                let mut j = i + 1;
+                let mut quote = None;
+                while j < b.len() {
+                    match (quote, b[j]) {
+                        (None, q @ (b'"' | b'\'')) => quote = Some(q),
+                        (Some(q), c) if c == q => quote = None,
+                        (None, b'>') => break,
+                        (_, b'\n') => line += 1,
+                        _ => {}
+                    }
+                    j += 1;
+                }
+                if b.get(j.wrapping_sub(1)) != Some(&b'/') {
+                    depth += 1;
+                    if depth > MAX_XML_DEPTH {
+                        return Err(format!("line {line}: elements nest more than {MAX_XML_DEPTH} deep"));
+                    }
+                }
+                i = j;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    Ok(())
 }
 
 /// `tool0` if present; otherwise the single leaf below the last revolute joint.
