@@ -337,7 +337,7 @@ fn several_problems_are_reported_at_once() {
         "robots[1] (name \"R1\").name: duplicate robot name \"R1\", also robots[0] (name \"R1\")",
         "targets[1] (id \"W002\").process_time: must not be negative (found -2 s)",
         "targets[2] (id \"W003\").robots[0]: unknown robot \"R2\" (robots in the cell: R1)",
-        "targets[2] (id \"W003\").spin_step: must be more than 0° and at most 360° (found 400°)",
+        "targets[2] (id \"W003\").spin_step: must be from 0.1° to 360° (found 400°)",
         "targets[3].id: empty id",
         "obstacles[0] (name \"table\").box.size[1]: must be positive (found 0 mm)",
         "obstacles[1] (name \"post\").cylinder.radius: must be positive (found -5 mm)",
