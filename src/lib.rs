@@ -7,6 +7,7 @@
 
 pub mod app;
 mod atomic;
+mod fixed_array;
 pub mod bench;
 pub mod cell;
 pub mod check;

@@ -169,6 +169,7 @@ struct FilePoint {
     kind: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     target: Option<String>,
+    #[serde(deserialize_with = "crate::fixed_array::exact")]
     joints: [f64; 6],
     #[serde(default, skip_serializing_if = "Option::is_none")]
     time_from_prev: Option<f64>,

@@ -165,3 +165,20 @@ fn tsplib_sizes_beyond_memory_and_a_node_twice_in_one_set_are_named() {
     .unwrap();
     refused(&takt(&["bench", "gtsp", twice.to_str().unwrap(), "--seconds", "1"]), &["listed twice in set 1"]);
 }
+
+#[test]
+fn an_array_of_the_wrong_length_names_its_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let base: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(CELL).unwrap()).unwrap();
+    for (edit, field, counts) in [
+        ((|d: &mut serde_json::Value| d["targets"][0]["xyz"] = serde_json::json!([1, 2, 3, 4])) as fn(&mut serde_json::Value), "targets[0].xyz", "invalid length 4"),
+        (|d: &mut serde_json::Value| d["robots"][0]["home"] = serde_json::json!([0, 0, 0, 0, 0, 0, 0]), "robots[0].home", "invalid length 7"),
+        (|d: &mut serde_json::Value| d["targets"][0]["wpr"] = serde_json::json!([180, 0]), "targets[0].wpr", "invalid length 2"),
+    ] {
+        let mut doc = base.clone();
+        edit(&mut doc);
+        let p = dir.path().join("c.cell.json");
+        std::fs::write(&p, serde_json::to_string_pretty(&doc).unwrap()).unwrap();
+        refused(&takt(&["validate", p.to_str().unwrap()]), &[field, counts]);
+    }
+}

@@ -41,9 +41,9 @@ struct CellDoc {
 #[derive(Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "pose")]
 struct PoseDoc {
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::fixed_array::exact")]
     xyz: [f64; 3],
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::fixed_array::exact")]
     wpr: [f64; 3],
 }
 
@@ -54,7 +54,7 @@ struct RobotDoc {
     model: ModelRef,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     base: Option<PoseDoc>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::fixed_array::exact_opt")]
     home: Option<[f64; 6]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     tool: Option<PoseDoc>,
@@ -64,7 +64,9 @@ struct RobotDoc {
 #[serde(deny_unknown_fields, rename = "target")]
 struct TargetDoc {
     id: String,
+    #[serde(deserialize_with = "crate::fixed_array::exact")]
     xyz: [f64; 3],
+    #[serde(deserialize_with = "crate::fixed_array::exact")]
     wpr: [f64; 3],
     #[serde(default)]
     process_time: f64,
@@ -94,19 +96,22 @@ struct ObstacleDoc {
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "box")]
 struct BoxDoc {
+    #[serde(deserialize_with = "crate::fixed_array::exact")]
     center: [f64; 3],
+    #[serde(deserialize_with = "crate::fixed_array::exact")]
     size: [f64; 3],
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::fixed_array::exact_opt")]
     wpr: Option<[f64; 3]>,
 }
 
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "cylinder")]
 struct CylinderDoc {
+    #[serde(deserialize_with = "crate::fixed_array::exact")]
     center: [f64; 3],
     radius: f64,
     length: f64,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::fixed_array::exact_opt")]
     wpr: Option<[f64; 3]>,
 }
 

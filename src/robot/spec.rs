@@ -41,10 +41,10 @@ pub struct OpwSpec {
     /// See [`OpwParameters::c4`]; mm.
     pub c4: f64,
     /// Joint offsets, degrees (`θ = q·sign − offset`).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::fixed_array::exact")]
     pub offsets: [f64; 6],
     /// Joint sign corrections (±1).
-    #[serde(default = "ones")]
+    #[serde(default = "ones", deserialize_with = "crate::fixed_array::exact")]
     pub signs: [f64; 6],
 }
 
@@ -101,10 +101,10 @@ pub struct RobotSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub opw: Option<OpwSpec>,
     /// Joint accelerations, deg/s².
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::fixed_array::exact_opt")]
     pub accel: Option<[f64; 6]>,
     /// Joint jerks, deg/s³ (the `s-curve` metric).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::fixed_array::exact_opt")]
     pub jerk: Option<[f64; 6]>,
     /// Where `accel` and `jerk` come from (a data sheet, a measurement, or the
     /// assumption made), shown by `takt robots`.
