@@ -182,3 +182,25 @@ fn an_array_of_the_wrong_length_names_its_field() {
         refused(&takt(&["validate", p.to_str().unwrap()]), &[field, counts]);
     }
 }
+
+/// `export` and `check` agree: a via point beyond a joint limit is refused by both.
+#[test]
+fn export_refuses_what_check_rejects() {
+    let dir = tempfile::tempdir().unwrap();
+    let sol = dir.path().join("s.json");
+    let o = takt(&["solve", CELL, "--no-plan", "--iterations", "100", "--threads", "1", "--out", sol.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&sol).unwrap()).unwrap();
+    let path = doc["robots"][0]["path"].as_array_mut().unwrap();
+    let mut via = path[1].clone();
+    via["kind"] = "via".into();
+    via.as_object_mut().unwrap().remove("target");
+    via["joints"][0] = serde_json::json!(1e308);
+    path.insert(1, via);
+    std::fs::write(&sol, doc.to_string()).unwrap();
+    let check = takt(&["check", CELL, sol.to_str().unwrap()]);
+    assert_ne!(check.status.code(), Some(0), "check must reject it");
+    let out = dir.path().join("programs");
+    refused(&takt(&["export", CELL, sol.to_str().unwrap(), "--format", "csv", "--out", out.to_str().unwrap()]), &["path[1]", "J1", "outside its limits"]);
+    assert!(!out.exists(), "nothing written");
+}

@@ -60,6 +60,19 @@ fn check_path(cell: &Cell, robot: &CellRobot, rp: &RobotPath, at: &str, problems
         _ => problems.push(format!("{at}.path: empty (a robot that stays home has its home point)")),
     }
     for (i, p) in path.iter().enumerate() {
+        // A controller would refuse (or, worse, try) a joint beyond its limits: the same
+        // rule as `takt check`, so the two never disagree on a solution.
+        if let Some((j, v)) = robot.model.limit_violation(&p.joints) {
+            let info = &robot.model.joints[j];
+            problems.push(format!(
+                "{at}.path[{i}]: J{} = {}° is outside its limits {}°..{}°",
+                j + 1,
+                super::fixed(v.to_degrees(), 3),
+                super::fixed(info.lower.to_degrees(), 1),
+                super::fixed(info.upper.to_degrees(), 1)
+            ));
+            continue;
+        }
         match &p.kind {
             PointKind::Home if !near(&p.joints, &robot.home) => {
                 problems.push(format!("{at}.path[{i}]: home {} differs from the cell's home {} of {}", deg(&p.joints), deg(&robot.home), robot.name));
