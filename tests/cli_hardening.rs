@@ -204,3 +204,23 @@ fn export_refuses_what_check_rejects() {
     refused(&takt(&["export", CELL, sol.to_str().unwrap(), "--format", "csv", "--out", out.to_str().unwrap()]), &["path[1]", "J1", "outside its limits"]);
     assert!(!out.exists(), "nothing written");
 }
+
+#[test]
+fn a_nan_joint_origin_names_that_joint() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("assets/robots/fanuc-r2000ic-165f.urdf").unwrap();
+    let start = text.find("<joint name=\"joint_3\"").unwrap();
+    let at = start + text[start..].find("<origin xyz=\"").unwrap() + "<origin xyz=\"".len();
+    let edited = format!("{}NaN{}", &text[..at], &text[at + text[at..].find(' ').unwrap()..]);
+    let p = dir.path().join("nan.urdf");
+    std::fs::write(&p, edited).unwrap();
+    refused(&takt(&["fk", p.to_str().unwrap(), "--joints", "0,0,0,0,0,0"]), &["joint_3", "origin"]);
+}
+
+#[test]
+fn coordinates_too_large_to_sum_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("big.tsp");
+    std::fs::write(&f, "NAME : big\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1e308 0\n3 -1e308 1e308\nEOF\n").unwrap();
+    refused(&takt(&["bench", "mtsp", f.to_str().unwrap(), "--salesmen", "2", "--seconds", "1"]), &["coordinate", "1e12"]);
+}

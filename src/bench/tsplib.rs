@@ -298,6 +298,9 @@ const SUPPORTED_FORMATS: &str =
 /// Largest node count for which a full distance matrix is built (1 GiB of `i32`).
 pub const MAX_MATRIX_NODES: usize = 16_384;
 
+/// The largest coordinate or edge weight accepted (magnitude).
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
 /// The most nodes (and sets) a file may declare: beyond, the allocations alone would
 /// exhaust the memory of a workstation before a single coordinate is read.
 pub const MAX_NODES: usize = 1_000_000;
@@ -484,9 +487,10 @@ fn is_set_i_header(line: &str) -> bool {
 
 /// Parses a number token as a finite `f64`.
 fn number(path: &Path, line: usize, token: &str, what: impl FnOnce() -> String) -> Result<f64, ReadError> {
+    // Bounded so that sums of distances over a million nodes stay finite.
     match token.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(ReadError::new(path, Some(line), ReadErrorKind::NotANumber { what: what(), token: token.to_string(), expected: "a finite number" })),
+        Ok(v) if v.is_finite() && v.abs() <= MAX_MAGNITUDE => Ok(v),
+        _ => Err(ReadError::new(path, Some(line), ReadErrorKind::NotANumber { what: what(), token: token.to_string(), expected: "a finite number of magnitude at most 1e12" })),
     }
 }
 

@@ -115,6 +115,12 @@ pub fn parse_urdf(text: &str, origin: &Path, mesh_dir: &Path, options: &UrdfOpti
     let mut joints: Vec<(String, f64, f64, f64)> = Vec::new();
     for &ji in &chain_joints {
         let j = &robot.joints[ji];
+        if !(j.origin.xyz.0.iter().chain(&j.origin.rpy.0).all(|v| v.is_finite() && v.abs() < 1e6)) {
+            return Err(chain_err(format!(
+                "joint '{}': origin xyz {:?} rpy {:?} must be finite numbers below 1e6 in magnitude",
+                j.name, j.origin.xyz.0, j.origin.rpy.0
+            )));
+        }
         let origin = Pose::from_urdf(j.origin.xyz.0, j.origin.rpy.0);
         let joint = match j.joint_type {
             urdf_rs::JointType::Fixed => None,
