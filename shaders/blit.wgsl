@@ -34,3 +34,18 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 fn fs_scale(in: VertexOut) -> @location(0) vec4<f32> {
     return textureSample(src, src_sampler, in.uv);
 }
+
+// For adapters that cannot view a texture in another format (WebGL-class GL without
+// VIEW_FORMATS): the source is read decoded and encoded to sRGB here, per pixel.
+fn encode(c: f32) -> f32 {
+    if c <= 0.0031308 {
+        return c * 12.92;
+    }
+    return 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+
+@fragment
+fn fs_encode(in: VertexOut) -> @location(0) vec4<f32> {
+    let c = textureSample(src, src_sampler, in.uv);
+    return vec4<f32>(encode(c.r), encode(c.g), encode(c.b), c.a);
+}

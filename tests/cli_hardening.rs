@@ -224,3 +224,22 @@ fn coordinates_too_large_to_sum_are_named() {
     std::fs::write(&f, "NAME : big\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1e308 0\n3 -1e308 1e308\nEOF\n").unwrap();
     refused(&takt(&["bench", "mtsp", f.to_str().unwrap(), "--salesmen", "2", "--seconds", "1"]), &["coordinate", "1e12"]);
 }
+
+/// A huge obstacle (1e10 mm) renders with a coarser floor grid instead of billions of
+/// grid lines.
+#[test]
+fn a_huge_cell_renders_with_a_coarser_grid() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(CELL).unwrap()).unwrap();
+    doc["obstacles"] = serde_json::json!([{ "name": "huge", "box": { "center": [0, 0, -6e9], "size": [1e10, 1e10, 1e10] } }]);
+    let p = dir.path().join("c.cell.json");
+    std::fs::write(&p, doc.to_string()).unwrap();
+    let out = dir.path().join("x.png");
+    let o = takt(&["render", p.to_str().unwrap(), "--out", out.to_str().unwrap(), "--size", "64x48"]);
+    match o.status.code() {
+        Some(0) => assert!(out.exists()),
+        // No graphics adapter outside CI: the message names the package.
+        Some(1) if std::env::var_os("CI").is_none() => assert!(stderr(&o).contains("mesa-vulkan-drivers"), "{}", stderr(&o)),
+        _ => panic!("render of a huge cell: {:?} {}", o.status, stderr(&o)),
+    }
+}

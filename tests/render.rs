@@ -103,6 +103,29 @@ fn snapshots_match_the_references() {
     }
 }
 
+/// wgpu's GL backend (Mesa llvmpipe through EGL here) renders the same snapshot: a
+/// machine with GL but no Vulkan driver must work too. Skips only where no GL adapter
+/// exists; under CI that fails.
+#[test]
+fn the_gl_backend_renders_the_same_snapshot() {
+    let mut gpu = match Headless::with_backends(wgpu::Backends::GL) {
+        Ok(h) => h,
+        Err(e) if std::env::var_os("CI").is_some() => panic!("CI must render on GL too (Mesa's libegl1 / libgl1-mesa-dri): {e}"),
+        Err(e) => {
+            eprintln!("skipping: no GL adapter: {e}");
+            return;
+        }
+    };
+    assert_eq!(gpu.adapter.backend, wgpu::Backend::Gl);
+    let (cell, sol) = load();
+    let input = SceneInput { solution: Some(&sol), ..SceneInput::new(&cell) };
+    let (scene, cam) = camera(ViewPreset::Iso, &input);
+    let img = gpu.render(&scene, &cam, SIZE).unwrap();
+    let want = image::open(reference("render_p1_iso")).unwrap().to_rgba8();
+    let share = differing_share(&img, &want, TOLERANCE);
+    assert!(share <= MAX_SHARE, "GL: {:.2} % of pixels differ from the Vulkan reference", share * 100.0);
+}
+
 #[test]
 fn a_robot_in_another_pose_fails_the_comparison() {
     let Some(mut gpu) = headless() else { return };

@@ -33,6 +33,8 @@ pub struct ViewportGpu {
     draft: Option<Pass>,
     blit: Blit,
     format: wgpu::TextureFormat,
+    /// The adapter can view a texture in a second format (not on GL).
+    view_formats: bool,
     /// What the blit shows now (scene, camera, size, quality), so an unchanged view is
     /// only blitted, not rendered again.
     rendered: Option<u64>,
@@ -61,7 +63,8 @@ impl ViewportGpu {
         let samples = if flags.sample_count_supported(4) { 4 } else { 1 };
         let cpu = rs.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let draft = (cpu && samples > 1).then(|| Pass::new(&rs.device, format, 1));
-        let gpu = ViewportGpu { fine: Pass::new(&rs.device, format, samples), draft, blit: Blit::new(&rs.device, rs.target_format), format, rendered: None, renders: 0 };
+        let view_formats = crate::render::gpu::supports_view_formats(&rs.adapter);
+        let gpu = ViewportGpu { fine: Pass::new(&rs.device, format, samples), draft, blit: Blit::new(&rs.device, rs.target_format), format, view_formats, rendered: None, renders: 0 };
         rs.renderer.write().callback_resources.insert(gpu);
         (samples, cpu)
     }
@@ -95,14 +98,14 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(gpu) = resources.get_mut::<ViewportGpu>() else { return Vec::new() };
-        let format = gpu.format;
+        let (format, view_formats) = (gpu.format, gpu.view_formats);
         let pass = match (&mut gpu.draft, self.draft) {
             (Some(draft), true) => draft,
             _ => &mut gpu.fine,
         };
         let mut new_target = false;
         if pass.target.as_ref().is_none_or(|t| t.size != self.size) {
-            pass.target = Some(RenderTarget::new(device, format, pass.renderer.samples(), self.size));
+            pass.target = Some(RenderTarget::new(device, format, pass.renderer.samples(), self.size, view_formats));
             new_target = true;
         }
         let Some(target) = &pass.target else { return Vec::new() };

@@ -44,8 +44,9 @@ pub struct RenderTarget {
     /// View of [`RenderTarget::texture`].
     pub view: wgpu::TextureView,
     /// The same texels without sRGB decoding (the stored, encoded bytes), for copying
-    /// into non-sRGB targets.
-    raw_view: wgpu::TextureView,
+    /// into non-sRGB targets; `None` on adapters without `DownlevelFlags::VIEW_FORMATS`
+    /// (GL), where the blit encodes in its shader instead.
+    raw_view: Option<wgpu::TextureView>,
     msaa: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
     /// Unique per target, so a [`Blit`] knows when to rebind.
@@ -54,9 +55,13 @@ pub struct RenderTarget {
 
 impl RenderTarget {
     /// A target of `size` pixels (each at least 1) in `format` with `samples` MSAA.
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32, size: [u32; 2]) -> RenderTarget {
+    /// `view_formats`: the adapter can view a texture in a second format
+    /// ([`supports_view_formats`]; GL cannot), which gives the blit its raw view.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32, size: [u32; 2], view_formats: bool) -> RenderTarget {
         let size = [size[0].max(1), size[1].max(1)];
         let raw_format = format.remove_srgb_suffix();
+        let reinterpret = raw_format != format && view_formats;
+        let view_formats: &[wgpu::TextureFormat] = if reinterpret { &[raw_format] } else { &[] };
         let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("takt target"),
@@ -66,7 +71,7 @@ impl RenderTarget {
             dimension: wgpu::TextureDimension::D2,
             format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[raw_format],
+            view_formats,
         });
         let msaa = (samples > 1).then(|| {
             device
@@ -95,11 +100,21 @@ impl RenderTarget {
             })
             .create_view(&Default::default());
         let view = texture.create_view(&Default::default());
-        let raw_view = texture.create_view(&wgpu::TextureViewDescriptor { format: Some(raw_format), ..Default::default() });
+        let raw_view = if raw_format == format {
+            Some(texture.create_view(&Default::default()))
+        } else {
+            reinterpret.then(|| texture.create_view(&wgpu::TextureViewDescriptor { format: Some(raw_format), ..Default::default() }))
+        };
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         let id = NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         RenderTarget { size, samples, texture, view, raw_view, msaa, depth, id }
     }
+}
+
+/// Whether `adapter` can view a texture in a second format (`DownlevelFlags::VIEW_FORMATS`:
+/// Vulkan, Metal and DX12 can; wgpu's GL backend cannot).
+pub fn supports_view_formats(adapter: &wgpu::Adapter) -> bool {
+    adapter.get_downlevel_capabilities().flags.contains(wgpu::DownlevelFlags::VIEW_FORMATS)
 }
 
 /// A GPU buffer of instances that is rewritten only when its bytes change.
@@ -465,12 +480,16 @@ pub struct Blit {
     copy: wgpu::RenderPipeline,
     /// Bilinear magnification (a smaller draft).
     scale: wgpu::RenderPipeline,
+    /// Sampled and sRGB-encoded in the shader (sources with no raw view).
+    encode: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     /// Whether the pass's target encodes sRGB itself (then the source is read decoded).
     srgb_target: bool,
     /// The bound source: its bind group and target id.
     group: Option<(wgpu::BindGroup, u64)>,
+    /// The source is read decoded and must be encoded to sRGB by the shader.
+    encoding: bool,
 }
 
 impl Blit {
@@ -507,7 +526,16 @@ impl Blit {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        Blit { copy: pipeline("fs_main"), scale: pipeline("fs_scale"), layout, sampler, srgb_target: target_format.is_srgb(), group: None }
+        Blit {
+            copy: pipeline("fs_main"),
+            scale: pipeline("fs_scale"),
+            encode: pipeline("fs_encode"),
+            layout,
+            sampler,
+            srgb_target: target_format.is_srgb(),
+            group: None,
+            encoding: false,
+        }
     }
 
     /// Binds `target` as the source (call after creating or resizing the target).
@@ -522,19 +550,27 @@ impl Blit {
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: wgpu::BindingResource::TextureView(if self.srgb_target { &target.view } else { &target.raw_view }),
+                    resource: wgpu::BindingResource::TextureView(match (&target.raw_view, self.srgb_target) {
+                        (Some(raw), false) => raw,
+                        _ => &target.view,
+                    }),
                 },
                 wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
             ],
         });
         self.group = Some((group, id));
+        self.encoding = !self.srgb_target && target.raw_view.is_none();
     }
 
     /// Draws the source over the pass's current viewport: texel for texel, or with
     /// `magnify` (a source smaller than the viewport) bilinearly filtered.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, magnify: bool) {
         if let Some((group, _)) = &self.group {
-            pass.set_pipeline(if magnify { &self.scale } else { &self.copy });
+            pass.set_pipeline(match (self.encoding, magnify) {
+                (true, _) => &self.encode,
+                (false, true) => &self.scale,
+                (false, false) => &self.copy,
+            });
             pass.set_bind_group(0, group, &[]);
             pass.draw(0..3, 0..1);
         }

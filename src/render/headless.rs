@@ -57,13 +57,27 @@ pub struct Headless {
     pub adapter: wgpu::AdapterInfo,
     max_size: u32,
     renderer: Renderer,
+    /// The adapter can view a texture in a second format (not on GL).
+    view_formats: bool,
 }
 
 impl Headless {
     /// Opens the first adapter wgpu offers (honouring `WGPU_BACKEND` and friends),
     /// falling back to a software adapter, with 4× MSAA when the adapter supports it.
     pub fn new() -> Result<Headless, RenderError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        Self::with_instance(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+    }
+
+    /// As [`Headless::new`], on the given backends only (e.g. `wgpu::Backends::GL`, to
+    /// test the GL path whatever else the machine has).
+    pub fn with_backends(backends: wgpu::Backends) -> Result<Headless, RenderError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        desc.backends = backends;
+        Self::with_instance(desc)
+    }
+
+    fn with_instance(desc: wgpu::InstanceDescriptor) -> Result<Headless, RenderError> {
+        let instance = wgpu::Instance::new(desc);
         let request = |fallback: bool| {
             pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
                 power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
@@ -89,7 +103,8 @@ impl Headless {
         }))
         .map_err(|e| RenderError::Device { adapter: info.name.clone(), reason: e.to_string() })?;
         let renderer = Renderer::new(&device, COLOR_FORMAT, samples);
-        Ok(Headless { device, queue, adapter: info, max_size, renderer })
+        let view_formats = super::gpu::supports_view_formats(&adapter);
+        Ok(Headless { device, queue, adapter: info, max_size, renderer, view_formats })
     }
 
     /// MSAA samples used.
@@ -103,7 +118,7 @@ impl Headless {
         if width > self.max_size || height > self.max_size {
             return Err(RenderError::TooLarge { width, height, max: self.max_size });
         }
-        let target = RenderTarget::new(&self.device, COLOR_FORMAT, self.renderer.samples(), size);
+        let target = RenderTarget::new(&self.device, COLOR_FORMAT, self.renderer.samples(), size, self.view_formats);
         self.renderer.prepare(&self.device, &self.queue, scene, camera, size);
         // Rows of a texture-to-buffer copy are padded to 256 bytes.
         let row = width as u64 * 4;

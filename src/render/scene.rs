@@ -554,12 +554,21 @@ fn add_roadmap(scene: &mut Scene, rm: &RoadmapView) {
     scene.add_polyline(&rm.path, 3.5, rgba(palette::ROADMAP_PATH, 1.0));
 }
 
+/// The most grid lines drawn along one side of the floor.
+const MAX_GRID_LINES: f32 = 400.0;
+
 /// The floor: a thin slab under the cell (1 m beyond its content) and a 0.5 m grid
 /// (whole metres stronger), plus the world axes at the origin.
 fn add_floor(scene: &mut Scene) {
     let b = scene.bounds;
-    let (lo, hi) = if b.is_empty() { (Vec3::splat(-2.0), Vec3::splat(2.0)) } else { (b.min, b.max) };
-    let step = 0.5f32;
+    let sane = !b.is_empty() && b.min.is_finite() && b.max.is_finite();
+    let (lo, hi) = if sane { (b.min, b.max) } else { (Vec3::splat(-2.0), Vec3::splat(2.0)) };
+    // 0.5 m squares, coarser by tens for huge cells: at most MAX_GRID_LINES a side.
+    let extent = (hi - lo).max_element() + 2.0;
+    let mut step = 0.5f32;
+    while extent / step > MAX_GRID_LINES {
+        step *= 10.0;
+    }
     let (x0, x1) = (((lo.x - 1.0) / step).floor() * step, ((hi.x + 1.0) / step).ceil() * step);
     let (y0, y1) = (((lo.y - 1.0) / step).floor() * step, ((hi.y + 1.0) / step).ceil() * step);
     let slab = Mat4::from_scale_rotation_translation(Vec3::new(x1 - x0, y1 - y0, 0.01), glam::Quat::IDENTITY, Vec3::new((x0 + x1) * 0.5, (y0 + y1) * 0.5, -0.008));
@@ -572,12 +581,12 @@ fn add_floor(scene: &mut Scene) {
     let nx = ((x1 - x0) / step).round() as i32;
     for i in 0..=nx {
         let x = x0 + i as f32 * step;
-        line(scene, Vec3::new(x, y0, 0.0), Vec3::new(x, y1, 0.0), (x.round() - x).abs() < 1e-3);
+        line(scene, Vec3::new(x, y0, 0.0), Vec3::new(x, y1, 0.0), ((x / (2.0 * step)).round() - x / (2.0 * step)).abs() < 1e-3);
     }
     let ny = ((y1 - y0) / step).round() as i32;
     for i in 0..=ny {
         let y = y0 + i as f32 * step;
-        line(scene, Vec3::new(x0, y, 0.0), Vec3::new(x1, y, 0.0), (y.round() - y).abs() < 1e-3);
+        line(scene, Vec3::new(x0, y, 0.0), Vec3::new(x1, y, 0.0), ((y / (2.0 * step)).round() - y / (2.0 * step)).abs() < 1e-3);
     }
     // Axis cross at the origin: X red, Y green.
     scene.lines.push(LineInstance { a: [0.0, 0.0, 0.0], width: 2.5, b: [0.5, 0.0, 0.0], depth_bias: 1.0, color: [0.8, 0.05, 0.05, 1.0] });
