@@ -44,7 +44,7 @@ fn harness_with(doc: Document, size: [f32; 2], opts: AppOptions) -> Option<Harne
         .with_size(egui::vec2(size[0], size[1]))
         .with_pixels_per_point(1.0)
         .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
-        .build_ui_state(|ui, app: &mut TaktApp| app.show(ui), app);
+        .build_ui_state(|ui, app: &mut TaktApp| app.frame(ui), app);
     Some(h)
 }
 
@@ -413,4 +413,25 @@ fn without_a_display_takt_names_the_headless_commands_and_exits_1() {
     // A bad cell is bad input (exit 2) whatever the display.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_takt")).args(["gui", "/no/such.cell.json"]).env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY").output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// eframe calls only `logic` while the window is hidden: that alone must drain the
+/// solver's channel and finish the run (no frame is drawn here at all).
+#[test]
+fn a_hidden_window_still_drains_the_solver_and_finishes_the_run() {
+    let mut doc = demo("p1");
+    doc.edit("seconds", None, |c| c.settings.seconds = 1.0);
+    let mut app = TaktApp::new(None, doc, options());
+    app.ui_state_mut().plan_paths = false;
+    let ctx = egui::Context::default();
+    app.command(Command::Run);
+    app.logic(&ctx);
+    assert!(app.is_solving(), "the queued run starts from logic alone");
+    let start = Instant::now();
+    while app.is_solving() {
+        assert!(start.elapsed() < Duration::from_secs(60), "the run did not finish under logic alone");
+        app.logic(&ctx);
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(app.solution().is_some(), "the finished run's solution is shown");
 }

@@ -410,7 +410,35 @@ impl TaktApp {
         }
     }
 
-    /// Draws the whole window into `ui` and handles everything of this frame.
+    /// One whole frame as eframe runs it: [`TaktApp::logic`], then [`TaktApp::show`]
+    /// (what the tests drive).
+    pub fn frame(&mut self, ui: &mut Ui) {
+        let ctx = ui.ctx().clone();
+        self.logic(&ctx);
+        self.show(ui);
+    }
+
+    /// The frame's work that needs no drawing: drain the solver's channel (so a hidden
+    /// window running a solve does not let it grow), re-run the checks of an edited
+    /// cell, run queued commands, the close and quit logic, the playback clock and the
+    /// window title. eframe calls it before every `ui`, and while the window is hidden.
+    pub fn logic(&mut self, ctx: &egui::Context) {
+        self.poll_worker();
+        self.refresh_checks();
+        self.run_commands(ctx);
+        self.close_request(ctx);
+        self.advance_clock(ctx);
+        self.window_title(ctx);
+        if let Some(limit) = self.opts.quit_after {
+            if self.started.elapsed().as_secs_f64() >= limit {
+                self.quit_allowed = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+    }
+
+    /// Draws the whole window into `ui`; what the panels asked for this frame (a
+    /// button's command, a shortcut) is run right after them.
     pub fn show(&mut self, ui: &mut Ui) {
         let t0 = Instant::now();
         let ctx = ui.ctx().clone();
@@ -420,8 +448,6 @@ impl TaktApp {
             let cpu = self.viewport.cpu_renderer;
             ctx.all_styles_mut(|s| style::for_renderer(s, cpu));
         }
-        self.poll_worker();
-        self.refresh_checks();
         self.shortcuts(&ctx);
         let frame = self.panel_frame(ui.style());
         egui::Panel::top("menu").frame(frame).show(ui, |ui| self.top_bar(ui));
@@ -432,16 +458,7 @@ impl TaktApp {
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view(ui));
         self.dialogs(&ctx);
         self.run_commands(&ctx);
-        self.close_request(&ctx);
-        self.advance_clock(&ctx);
-        self.window_title(&ctx);
         self.screenshot(&ctx);
-        if let Some(limit) = self.opts.quit_after {
-            if self.started.elapsed().as_secs_f64() >= limit {
-                self.quit_allowed = true;
-                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-            }
-        }
         // An edit shows in the next frame (the view and checks follow the document).
         if self.opts.frame_stats || self.doc.state() != state_before {
             ctx.request_repaint();
@@ -1251,6 +1268,10 @@ impl eframe::App for TaktApp {
     /// to their colour.
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
+    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        TaktApp::logic(self, ctx);
     }
 
     fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
