@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use takt::cell::{Cell, CellRobot, Obstacle, ObstacleShape, Target};
-use takt::collide::{CollideError, Contacted, World, EXEMPT_RADIUS, RESOLUTION, TOOL_RADIUS, TOOL_STANDOFF};
+use takt::collide::{CollideError, Contacted, World, RESOLUTION, TIP_RADIUS, TOOL_RADIUS, TOOL_STANDOFF};
 use takt::geom::{joints_from_deg, Joints, Pose};
 use takt::robot::{Shape, TriMesh};
 
@@ -204,7 +204,7 @@ fn self_collision_is_detected_and_the_homes_are_clear() {
 }
 
 #[test]
-fn the_tip_may_touch_the_part_at_its_own_target_only() {
+fn the_tip_may_touch_the_part_in_its_own_targets_corridor_only() {
     // Zero configuration: the TCP is at (2.257, 0, 1.97), the tool's z axis along +x.
     let margin = 0.05;
     let mut cell = one_robot(FANUC, margin);
@@ -215,9 +215,11 @@ fn the_tip_may_touch_the_part_at_its_own_target_only() {
     let part = |depth: f64| boxed("part", [2.257 + 0.15 - depth, 0.0, 1.97], [0.3, 1.0, 1.0]);
     cell.obstacles.push(part(0.0));
     let moved = |d: DVec3| Target::new("T", Pose::new(tcp.rotation, tcp.translation + d));
+    // The corridor (20 mm) less the tip radius leaves 10 mm about the axis.
+    let inside = cell.settings.approach_radius - TIP_RADIUS;
     cell.targets.push(Target { id: "here".into(), ..moved(DVec3::ZERO) });
-    cell.targets.push(Target { id: "beyond the radius".into(), ..moved(DVec3::new(0.0, EXEMPT_RADIUS + 0.03, 0.0)) });
-    cell.targets.push(Target { id: "within the radius".into(), ..moved(DVec3::new(0.0, 0.0, EXEMPT_RADIUS - 0.02)) });
+    cell.targets.push(Target { id: "off the axis".into(), ..moved(DVec3::new(0.0, inside + 0.002, 0.0)) });
+    cell.targets.push(Target { id: "near the axis".into(), ..moved(DVec3::new(0.0, 0.0, inside - 0.002)) });
     let world = World::new(&cell).unwrap();
     assert!(!world.config_valid(0, &ZERO, None), "the tip touches the part");
     let contacts: Vec<String> = world.config_contacts(0, &ZERO, None).into_iter().map(|c| c.link).collect();
@@ -225,19 +227,20 @@ fn the_tip_may_touch_the_part_at_its_own_target_only() {
     assert_eq!(contacts, expected, "the body stops {TOOL_STANDOFF} m short of the part");
     assert!(world.config_valid(0, &ZERO, Some(0)));
     assert!(world.target_clear(0, &ZERO, 0));
-    assert!(!world.config_valid(0, &ZERO, Some(1)), "another target, beyond the exemption radius, exempts nothing");
-    assert!(world.config_valid(0, &ZERO, Some(2)), "within the exemption radius");
+    assert!(!world.config_valid(0, &ZERO, Some(1)), "another target, whose corridor misses the tip, exempts nothing");
+    assert!(world.config_valid(0, &ZERO, Some(2)), "a target whose corridor holds the tip");
     assert!(world.config_valid(0, &ZERO, Some(99)) == world.config_valid(0, &ZERO, None), "an unknown target exempts nothing");
 
-    // Approaching the target: J2 leaning back 8° puts the TCP 0.2 m from the part.
+    // J2 alone brings the TCP in 56° off the approach axis: the tip leaves the corridor
+    // inside the part (the straight approach is in tests/corridor.rs).
     let back = joints_from_deg([0.0, -8.0, 0.0, 0.0, 0.0, 0.0]);
     assert!(world.config_valid(0, &back, None));
-    assert!(world.segment_valid(0, &back, &ZERO, [None, Some(0)]));
-    assert!(!world.segment_valid(0, &back, &ZERO, [None, None]));
-    assert!(world.segment_valid(0, &ZERO, &back, [Some(0), None]), "leaving");
+    assert!(!world.segment_valid(0, &back, &ZERO, [None, Some(0)]));
+    assert!(!world.segment_valid(0, &ZERO, &back, [Some(0), None]), "leaving");
 
-    // At the target, the gun body keeps no margin but must not enter the part: the TCP
-    // pressed into the sheet by less than the stand-off is fine, by more it is not.
+    // With the whole tip in the corridor the gun body keeps no margin but must not enter
+    // the part: the TCP pressed into the sheet by less than the stand-off is fine, by
+    // more it is not.
     for (depth, valid) in [(TOOL_STANDOFF - 0.01, true), (TOOL_STANDOFF + 0.01, false)] {
         let mut c = cell.clone();
         c.obstacles[0] = part(depth);

@@ -77,21 +77,23 @@
 //! check, about 1 µm): a segment certified valid is valid under the fixed-step rule,
 //! and a collision reported is one the fixed-step check also finds, at that grid point.
 //!
-//! The tool exemption (targets named for the segment's ends) only relaxes the rules: the
-//! gaps are always measured against the full margin, and where the gun comes close to a
-//! part, the configuration check that decides is the fixed-step rule's own, with the
-//! exemption. So near an exempting target certification proceeds grid point by grid
-//! point exactly as the fixed-step rule, and elsewhere in stretches. A robot with more
+//! The approach corridors (the targets named for the segment's ends) only relax the
+//! rules: they take parts of the tip out of the obstacle check. The gaps are always
+//! measured for the whole tip against the full margin (a bound for every part of it),
+//! and where the gun comes close to a part, the configuration check that decides is the
+//! fixed-step rule's own, with the corridors. So near an exempting target, where the tip
+//! is in the part, certification proceeds grid point by grid point exactly as the
+//! fixed-step rule, and elsewhere in stretches. A robot with more
 //! than [`MAX_CONSTRAINTS`] constraints uses the fixed-step check.
 
 use super::bounds::{aabb_gap2, Obb};
 use super::config::FirstHit;
 use super::gjk::{self, Core, Prim};
 use super::narrow::mesh_contains;
-use super::robot_shapes::{sphere_reach, Piece, RobotShapes};
+use super::robot_shapes::{sphere_reach, BodyKind, Piece, RobotShapes};
 use super::segment::SegmentReport;
 use super::world::{with_local, with_scratch, Placement, RobotEntry};
-use super::World;
+use super::{CollideOptions, World};
 use crate::geom::Joints;
 use crate::robot::RobotModel;
 use glam::{DVec3, Vec3};
@@ -329,7 +331,8 @@ impl Constraints {
     /// The constraints of a robot with these shapes (self pairs in their checking
     /// order); `obstacles`: the cell has obstacles. `None` with more than
     /// [`MAX_CONSTRAINTS`].
-    pub fn new(shapes: &RobotShapes, model: &RobotModel, obstacles: bool, slice: bool) -> Option<Constraints> {
+    pub fn new(shapes: &RobotShapes, model: &RobotModel, obstacles: bool, options: &CollideOptions) -> Option<Constraints> {
+        let slice = !options.parry_narrow_phase;
         let zero = model.link_frames(&[0.0; 6]);
         // Each piece's slices with their weights over all joints proximal to them, the
         // last one refined.
@@ -383,7 +386,7 @@ impl Constraints {
         };
         if obstacles {
             for (b, body) in shapes.bodies.iter().enumerate() {
-                if !body.fixed {
+                if !body.fixed && (body.kind == BodyKind::Arm || options.gun_obstacles) {
                     add(Constraint::Obstacles { body: b }, 0, b, None, 0..body.link);
                 }
             }

@@ -11,14 +11,55 @@
 
 use super::bounds::{aabb_overlap, obb_separated, Frame, Obb, Volumes};
 use super::contact::{Contact, Contacted};
-use super::gjk;
+use super::corridor::{clip, Span, TipRest};
+use super::gjk::{self, Core, Prim};
 use super::narrow::{mesh_contains, within};
+use super::obstacles::{ObstacleGeom, PlacedObstacle};
 use super::robot_shapes::BodyKind;
 use super::world::{with_scratch, Placement, RobotEntry};
 use super::World;
 use crate::geom::Joints;
-use glam::Vec3;
-use parry3d::shape::Shape;
+use glam::{DVec3, Vec3};
+use parry3d::shape::{Cylinder, Shape};
+
+/// The gun tip of a placed robot (base frame) and the parts of it the obstacles are
+/// checked against.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TipPlaced {
+    pub rest: TipRest,
+    /// The tip axis from the TCP (μ = 0) …
+    pub front: DVec3,
+    /// … to its back end (μ = 1).
+    pub back: DVec3,
+}
+
+/// One part of the tip as a cylinder along the tip's axis: its centre (base frame)
+/// and half length.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TipCut {
+    pub center: Vec3,
+    pub half_len: f32,
+}
+
+impl TipPlaced {
+    /// The whole tip is checked.
+    pub const WHOLE: TipPlaced = TipPlaced { rest: TipRest::WHOLE, front: DVec3::ZERO, back: DVec3::ZERO };
+
+    /// The gun body's margin when the arm's is `full`: `full` times the share of the tip
+    /// (by length) outside the corridors, so 0 (no intersection allowed) with the whole
+    /// tip in a corridor, and the full margin with none of it.
+    #[inline]
+    pub fn body_margin(&self, full: f32) -> f32 {
+        full * self.rest.outside_share() as f32
+    }
+
+    /// The cylinder of the axis span `part`.
+    #[inline]
+    pub fn cut(&self, part: Span) -> TipCut {
+        let d = self.back - self.front;
+        TipCut { center: (self.front + d * (0.5 * (part.0 + part.1))).as_vec3(), half_len: (0.5 * (part.1 - part.0) * d.length()) as f32 }
+    }
+}
 
 /// One side of a pair in the middle phase.
 pub(crate) struct Side<'a> {
@@ -158,11 +199,11 @@ impl World {
     /// obstacle and does not collide with itself.
     ///
     /// `at_target`: the configuration is at (or arriving at / leaving) target
-    /// `at_target` (index into the cell's targets): while the TCP is within
-    /// [`EXEMPT_RADIUS`](super::EXEMPT_RADIUS) of that target's position, the gun tip
-    /// ignores obstacles and the gun body needs no margin. Joint limits are not checked
-    /// here. Joint values that are not finite, an unknown robot index: `false`. An
-    /// unknown target index gives no exemption.
+    /// `at_target` (index into the cell's targets): the part of the gun tip inside that
+    /// target's approach corridor ignores obstacles (module docs, "Approach corridor");
+    /// everything else keeps the margin. Joint limits are not checked here. Joint values
+    /// that are not finite, an unknown robot index: `false`. An unknown target index
+    /// gives no exemption.
     pub fn config_valid(&self, robot: usize, q: &Joints, at_target: Option<usize>) -> bool {
         self.check(robot, q, [at_target, None])
     }
@@ -215,76 +256,109 @@ impl World {
         })
     }
 
-    /// Whether the exemption of one of `exempt` applies at this placement.
+    /// The tip at this placement with what of it the obstacles are checked against:
+    /// the parts outside the approach corridors of the targets `exempt` (unknown
+    /// indices exempt nothing; see `corridor.rs`).
     #[inline]
-    pub(crate) fn exempt_active(&self, r: &RobotEntry, p: &Placement, exempt: [Option<usize>; 2]) -> bool {
-        let radius = self.options.exempt_radius;
-        exempt.iter().flatten().any(|&t| r.targets.get(t).is_some_and(|pos| (p.tcp - *pos).length() <= radius))
+    pub(crate) fn tip_placed(&self, r: &RobotEntry, p: &Placement, exempt: [Option<usize>; 2]) -> TipPlaced {
+        let Some(tip) = r.shapes.tool.tip.filter(|_| exempt != [None, None]) else { return TipPlaced::WHOLE };
+        let flange = &p.poses[r.shapes.flange];
+        let (front, back) = (flange.transform_point(tip.to), flange.transform_point(tip.from));
+        let span = |t: Option<usize>| t.and_then(|t| r.targets.get(t)).and_then(|a| clip(front, back, tip.radius, a, &self.corridor));
+        TipPlaced { rest: TipRest::outside([span(exempt[0]), span(exempt[1])]), front, back }
     }
 
     /// The core check of a placed robot.
     pub(crate) fn check_placed(&self, r: &RobotEntry, p: &Placement, exempt: [Option<usize>; 2], sink: &mut impl Sink) {
-        let exempt = self.exempt_active(r, p, exempt);
-        if self.check_obstacles(r, p, exempt, sink) {
+        let tip = self.tip_placed(r, p, exempt);
+        if self.check_obstacles(r, p, &tip, sink) {
             return;
         }
         self.check_self(r, p, sink);
     }
 
-    /// Returns `true` when the sink asked to stop.
-    pub(crate) fn check_obstacles(&self, r: &RobotEntry, p: &Placement, exempt: bool, sink: &mut impl Sink) -> bool {
+    /// Every moving body against the obstacles: the arm and the tip's parts `tip` names
+    /// with the full margin, the gun body with the margin scaled by the share of the tip
+    /// outside the corridors ([`TipPlaced::body_margin`]). Returns `true` when the sink
+    /// asked to stop.
+    pub(crate) fn check_obstacles(&self, r: &RobotEntry, p: &Placement, tip: &TipPlaced, sink: &mut impl Sink) -> bool {
         if r.placed.aabbs.len() == 0 {
             return false;
         }
+        let full = self.margin;
+        let body_margin = tip.body_margin(full);
         // The moving part's bounds against every obstacle's (one vectorised sweep), then
         // each body near an obstacle, distal first (near a part the gun and the wrist
         // are what hits), then its pieces.
-        r.placed.aabbs.overlapping(p.arm_center, p.arm_half + Vec3::splat(self.margin), |o| {
+        r.placed.aabbs.overlapping(p.arm_center, p.arm_half + Vec3::splat(full), |o| {
             let placed = &r.placed.placed[o];
             let geom = &self.obstacles[o];
             for (b, body) in r.shapes.bodies.iter().enumerate().rev() {
-                if body.fixed {
+                let gun = body.kind != BodyKind::Arm;
+                if body.fixed || (gun && !self.options.gun_obstacles) {
                     continue;
                 }
-                let m = match (body.kind, exempt) {
-                    (BodyKind::Tip, true) => continue,
-                    (BodyKind::Tool, true) => 0.0,
-                    _ => self.margin,
+                let m = if body.kind == BodyKind::Tool { body_margin } else { full };
+                if !aabb_overlap(p.body_center[b], p.body_half[b] + Vec3::splat(m), placed.aabb_center, placed.aabb_half) {
+                    continue;
+                }
+                let hit = if body.kind == BodyKind::Tip && !tip.rest.is_whole() {
+                    let k = body.pieces.start;
+                    tip.rest.parts().iter().any(|&part| self.tip_part_hits(r, p, k, tip.cut(part), placed, geom))
+                } else {
+                    body.pieces.clone().any(|k| self.piece_hits(r, p, k, placed, geom, m))
                 };
-                let mv = Vec3::splat(m);
-                if !aabb_overlap(p.body_center[b], p.body_half[b] + mv, placed.aabb_center, placed.aabb_half) {
-                    continue;
-                }
-                for k in body.pieces.clone() {
-                    let obb = &p.obbs[k];
-                    if !aabb_overlap(obb.center, p.halves[k] + mv, placed.aabb_center, placed.aabb_half) {
-                        continue;
-                    }
-                    let piece = &r.shapes.pieces[k];
-                    let a = Side { obb, vol: &piece.vol, frame: Some(&p.frames[body.link]), shape: piece.shape.as_ref() };
-                    let ob = Side { obb: &placed.vol.obb, vol: &placed.vol, frame: None, shape: geom.shape.as_ref() };
-                    let hit = match pair_phase(&a, &ob, m, !self.options.parry_narrow_phase) {
-                        Phase::Clear => false,
-                        Phase::Hit => true,
-                        Phase::Exact => {
-                            self.exact(&a, &ob, m, || (p.piece_pose(r, k), placed.parry))
-                                || (geom.solid
-                                    && geom.shape.as_trimesh().is_some_and(|mesh| {
-                                        let inner = p.frames[body.link].point(piece.inner);
-                                        mesh_contains(mesh, placed.to_local.point(inner))
-                                    }))
-                        }
-                    };
-                    if hit {
-                        if sink.hit(b, Hit::Obstacle(o)) {
-                            return true;
-                        }
-                        break;
-                    }
+                if hit && sink.hit(b, Hit::Obstacle(o)) {
+                    return true;
                 }
             }
             false
         })
+    }
+
+    /// Whether piece `k` of the placed robot comes within `m` of an obstacle.
+    #[inline]
+    fn piece_hits(&self, r: &RobotEntry, p: &Placement, k: usize, placed: &PlacedObstacle, geom: &ObstacleGeom, m: f32) -> bool {
+        let obb = &p.obbs[k];
+        if !aabb_overlap(obb.center, p.halves[k] + Vec3::splat(m), placed.aabb_center, placed.aabb_half) {
+            return false;
+        }
+        let piece = &r.shapes.pieces[k];
+        let frame = &p.frames[r.shapes.bodies[piece.body].link];
+        let a = Side { obb, vol: &piece.vol, frame: Some(frame), shape: piece.shape.as_ref() };
+        self.obstacle_hits(&a, || p.piece_pose(r, k), || frame.point(piece.inner), placed, geom, m)
+    }
+
+    /// Whether the part `cut` of the tip (piece `k`, a cylinder) comes within the margin
+    /// of an obstacle: the same tests on the shorter cylinder.
+    fn tip_part_hits(&self, r: &RobotEntry, p: &Placement, k: usize, cut: TipCut, placed: &PlacedObstacle, geom: &ObstacleGeom) -> bool {
+        let Some(Prim { core: Core::Cylinder { axis, radius, .. }, .. }) = r.shapes.pieces[k].vol.prim else { return true };
+        let axes = p.obbs[k].axes;
+        let vol = Volumes::round(cut.center, axes, axis, radius, cut.half_len, 0.0);
+        if !aabb_overlap(cut.center, vol.obb.aabb_half() + Vec3::splat(self.margin), placed.aabb_center, placed.aabb_half) {
+            return false;
+        }
+        let shape = Cylinder::new(cut.half_len, radius);
+        let a = Side { obb: &vol.obb, vol: &vol, frame: None, shape: &shape };
+        let pose = || parry3d::math::Pose::from_parts(cut.center, p.piece_pose(r, k).rotation);
+        self.obstacle_hits(&a, pose, || cut.center, placed, geom, self.margin)
+    }
+
+    /// The middle and exact phases of a robot piece `a` (its parry pose from `pose`, a
+    /// point inside it from `inner`, both in the base frame) against an obstacle, with
+    /// the margin `m`.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn obstacle_hits(&self, a: &Side<'_>, pose: impl FnOnce() -> parry3d::math::Pose, inner: impl FnOnce() -> Vec3, placed: &PlacedObstacle, geom: &ObstacleGeom, m: f32) -> bool {
+        let ob = Side { obb: &placed.vol.obb, vol: &placed.vol, frame: None, shape: geom.shape.as_ref() };
+        match pair_phase(a, &ob, m, !self.options.parry_narrow_phase) {
+            Phase::Clear => false,
+            Phase::Hit => true,
+            Phase::Exact => {
+                self.exact(a, &ob, m, || (pose(), placed.parry))
+                    || (geom.solid && geom.shape.as_trimesh().is_some_and(|mesh| mesh_contains(mesh, placed.to_local.point(inner()))))
+            }
+        }
     }
 
     /// Returns `true` when the sink asked to stop.

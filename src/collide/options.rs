@@ -16,11 +16,6 @@ pub const TOOL_STANDOFF: f64 = 0.100;
 /// [`TOOL_STANDOFF`] before the TCP (metres; 10 mm).
 pub const TIP_RADIUS: f64 = 0.010;
 
-/// While the TCP is within this distance of the position of a target the query names
-/// (`at_target`, a segment's `exempt` ends), the tip ignores obstacles and the gun body
-/// is checked without the safety margin (metres; 150 mm, more than the tip length).
-pub const EXEMPT_RADIUS: f64 = 0.150;
-
 /// Segment resolution: between two consecutive checked configurations of a joint-space
 /// segment no point of the robot, tool included, moves more than this (metres; 10 mm,
 /// below the default 50 mm safety margin).
@@ -46,14 +41,16 @@ pub struct CollideOptions {
     pub tool_standoff: f64,
     /// Tip radius ([`TIP_RADIUS`]).
     pub tip_radius: f64,
-    /// Exemption radius around a named target ([`EXEMPT_RADIUS`]).
-    pub exempt_radius: f64,
     /// Segment resolution ([`RESOLUTION`]).
     pub resolution: f64,
     /// Clearance between links of one robot ([`SELF_MARGIN`]).
     pub self_margin: f64,
     /// Model the tool at all (a robot with an identity tool has none either way).
     pub tool: bool,
+    /// Test the gun (body and tip) against the obstacles; it is part of self-collision
+    /// either way. `takt check` turns this off and applies the approach-corridor rule to
+    /// the gun with its own geometry.
+    pub gun_obstacles: bool,
     /// Run every exact test through parry, not the built-in GJK proximity test of
     /// primitive pairs (slower; same answers up to rounding at the margin; for
     /// cross-checks).
@@ -66,10 +63,10 @@ impl Default for CollideOptions {
             tool_radius: TOOL_RADIUS,
             tool_standoff: TOOL_STANDOFF,
             tip_radius: TIP_RADIUS,
-            exempt_radius: EXEMPT_RADIUS,
             resolution: RESOLUTION,
             self_margin: SELF_MARGIN,
             tool: true,
+            gun_obstacles: true,
             parry_narrow_phase: false,
         }
     }
@@ -83,7 +80,6 @@ impl CollideOptions {
             ("tool_radius", self.tool_radius),
             ("tool_standoff", self.tool_standoff),
             ("tip_radius", self.tip_radius),
-            ("exempt_radius", self.exempt_radius),
             ("self_margin", self.self_margin),
         ];
         for (name, v) in non_negative {

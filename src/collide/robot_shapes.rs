@@ -15,15 +15,15 @@ use glam::{DVec3, Mat3, Quat, Vec3};
 use parry3d::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape};
 use std::ops::Range;
 
-/// What part of the robot a body is; the tool exemption treats them differently.
+/// What part of the robot a body is; the approach corridor treats the tip differently.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BodyKind {
     /// A link of the arm: always keeps the full safety margin.
     Arm,
-    /// The gun body (flange to stand-off): checked without margin near the named target.
+    /// The gun body (flange to stand-off): always keeps the full safety margin.
     Tool,
-    /// The gun tip (the last stand-off before the TCP): ignores obstacles near the named
-    /// target.
+    /// The gun tip (the last stand-off before the TCP): its part inside the approach
+    /// corridor of a target the query names ignores obstacles; the rest keeps the margin.
     Tip,
 }
 

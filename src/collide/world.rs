@@ -1,9 +1,10 @@
 //! The collision world of a cell: every robot's geometry, the obstacles placed in each
-//! robot's base frame, the target positions of the tool exemption, the per-thread
+//! robot's base frame, the targets' approach axes (the corridors), the per-thread
 //! scratch of the queries and the check counter.
 
 use super::bounds::{Frame, Obb};
 use super::certify::Constraints;
+use super::corridor::{ApproachAxis, CorridorSize};
 use super::obstacles::{ObstacleGeom, PlacedObstacles};
 use super::robot_shapes::{RobotLabel, RobotShapes, ToolModel};
 use super::{CollideError, CollideOptions};
@@ -22,6 +23,8 @@ pub struct World {
     pub(crate) obstacles: Vec<ObstacleGeom>,
     /// Safety margin between the arm and obstacles, and between robots (metres).
     pub(crate) margin: f32,
+    /// The approach corridor of every target (`settings.approach_radius`, `approach_depth`).
+    pub(crate) corridor: CorridorSize,
     pub(crate) options: CollideOptions,
     counter: CheckCounter,
 }
@@ -35,8 +38,8 @@ pub(crate) struct RobotEntry {
     pub home: Joints,
     pub shapes: RobotShapes,
     pub placed: PlacedObstacles,
-    /// Positions of the cell's targets in this robot's base frame.
-    pub targets: Vec<DVec3>,
+    /// The approach axes of the cell's targets in this robot's base frame.
+    pub targets: Vec<ApproachAxis>,
     /// The clearance constraints of segment certification (`None`: too many, the
     /// fixed-step check runs).
     pub cert: Option<Constraints>,
@@ -48,14 +51,18 @@ impl World {
         World::with_options(cell, CollideOptions::default())
     }
 
-    /// The collision world of `cell` with other tool dimensions, resolution or
-    /// exemption radius. The safety margin comes from `cell.settings.safety_margin`.
+    /// The collision world of `cell` with other tool dimensions or resolution. The
+    /// safety margin and the approach corridor come from the cell's settings
+    /// (`safety_margin`, `approach_radius`, `approach_depth`).
     pub fn with_options(cell: &Cell, options: CollideOptions) -> Result<World, CollideError> {
         options.check()?;
-        let margin = cell.settings.safety_margin;
-        if !(margin.is_finite() && margin >= 0.0) {
-            return Err(CollideError::BadOptions(format!("the safety margin must be a finite number ≥ 0 (found {margin} m)")));
+        let s = &cell.settings;
+        for (what, v) in [("the safety margin", s.safety_margin), ("the approach radius", s.approach_radius), ("the approach depth", s.approach_depth)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(CollideError::BadOptions(format!("{what} must be a finite number ≥ 0 (found {v} m)")));
+            }
         }
+        let (margin, corridor) = (s.safety_margin, CorridorSize { radius: s.approach_radius, depth: s.approach_depth });
         let obstacles = cell.obstacles.iter().enumerate().map(|(k, o)| ObstacleGeom::new(k, o)).collect::<Result<Vec<_>, _>>()?;
         let mut robots = Vec::with_capacity(cell.robots.len());
         for r in &cell.robots {
@@ -75,15 +82,15 @@ impl World {
                 home: r.home,
                 shapes,
                 placed: PlacedObstacles::new(&obstacles, &r.base),
-                targets: cell.targets.iter().map(|t| to_base.transform_point(t.pose.translation)).collect(),
+                targets: cell.targets.iter().map(|t| ApproachAxis { point: to_base.transform_point(t.pose.translation), axis: (to_base.rotation * t.pose.z_axis()).normalize() }).collect(),
                 cert: None,
             });
         }
-        let mut world = World { robots, obstacles, margin: margin as f32, options, counter: CheckCounter::default() };
+        let mut world = World { robots, obstacles, margin: margin as f32, corridor, options, counter: CheckCounter::default() };
         for r in 0..world.robots.len() {
             world.order_self_pairs(r);
             let entry = &mut world.robots[r];
-            entry.cert = Constraints::new(&entry.shapes, &entry.model, !world.obstacles.is_empty(), !world.options.parry_narrow_phase);
+            entry.cert = Constraints::new(&entry.shapes, &entry.model, !world.obstacles.is_empty(), &world.options);
         }
         Ok(world)
     }
@@ -124,6 +131,11 @@ impl World {
     /// The safety margin in use (metres).
     pub fn safety_margin(&self) -> f64 {
         f64::from(self.margin)
+    }
+
+    /// The approach corridor in use: its radius and depth (metres).
+    pub fn approach_corridor(&self) -> (f64, f64) {
+        (self.corridor.radius, self.corridor.depth)
     }
 
     /// The options in use.

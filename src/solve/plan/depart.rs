@@ -1,7 +1,9 @@
 //! Departure and approach configurations: the gun backed off a weld along its approach
-//! axis. A configuration at a target touches the part (the tool exemption allows it
-//! there); a random roadmap node seldom sees it along a straight joint-space segment, but
-//! the same arm a few centimetres back along the tool axis usually does.
+//! axis. A configuration at a target touches the part (the approach corridor allows it
+//! there, and only along the axis); a random roadmap node seldom sees it along a
+//! straight joint-space segment, but the same arm a few centimetres back along the tool
+//! axis usually does. The same chain read backwards is the approach of a goal at a
+//! target ([`Roadmap::query`] builds both).
 
 use super::Roadmap;
 use crate::collide::World;
@@ -17,8 +19,9 @@ impl Roadmap {
     /// (the approach axis), at the [`DEPART_DISTANCES`]; read backwards it is the
     /// approach. Each link of the chain is the IK solution nearest (in motion time) to
     /// the one before, collision-free without any exemption, and joined to it by a
-    /// valid straight segment (with the exemption of `target`, which only matters near
-    /// it). Empty when not even the first works.
+    /// valid straight segment: the first one from `q` with `target`'s approach corridor
+    /// (the segment has the target at one end), the others without (as `takt check`
+    /// sees a segment between two via points). Empty when not even the first works.
     pub fn departure(&self, world: &World, q: &Joints, target: usize) -> Vec<Joints> {
         self.departure_counted(world, q, target).0
     }
@@ -42,7 +45,9 @@ impl Roadmap {
                 if !world.config_valid(self.robot, &r, None) {
                     return false;
                 }
-                let seg = world.segment_check(self.robot, &prev, &r, [Some(target), None]);
+                // Only the segment that leaves the weld has the target at an end.
+                let exempt = if chain.is_empty() { [Some(target), None] } else { [None, None] };
+                let seg = world.segment_check(self.robot, &prev, &r, exempt);
                 checks += seg.checks as u64;
                 seg.valid
             });

@@ -82,13 +82,14 @@ impl Fnv1a {
 }
 
 /// Version of what the key covers; bumped when the roadmap's construction changes.
-const KEY_VERSION: u64 = 1;
+const KEY_VERSION: u64 = 2;
 
 /// The cache key of robot `robot`'s roadmap in `cell` with `params`: a hash of takt's
 /// version, the robot model (name, joint limits, speeds and accelerations, kinematic chain and
 /// collision geometry), its base and tool poses, the motion-time metric, every
-/// obstacle's shape and pose (mesh triangles included), the safety margin, the collision
-/// options in use by `world`, and every sampling parameter with the seed. Targets,
+/// obstacle's shape and pose (mesh triangles included), the safety margin, the approach
+/// corridor, the collision options in use by `world`, and every sampling parameter with
+/// the seed. Targets,
 /// homes and the other robots are not part of it: a roadmap does not depend on them.
 pub fn roadmap_key(cell: &Cell, world: &World, robot: usize, params: &RoadmapParams) -> Result<u64, PlanError> {
     let r = cell.robots.get(robot).ok_or(PlanError::UnknownRobot { index: robot, count: cell.robots.len() })?;
@@ -105,11 +106,14 @@ pub fn roadmap_key(cell: &Cell, world: &World, robot: usize, params: &RoadmapPar
         hash_obstacle(&mut h, &o.shape);
     }
     h.write_f64(world.safety_margin());
+    let (radius, depth) = world.approach_corridor();
+    h.write_f64(radius);
+    h.write_f64(depth);
     let o = world.options();
-    for v in [o.tool_radius, o.tool_standoff, o.tip_radius, o.exempt_radius, o.resolution, o.self_margin] {
+    for v in [o.tool_radius, o.tool_standoff, o.tip_radius, o.resolution, o.self_margin] {
         h.write_f64(v);
     }
-    h.write(&[u8::from(o.tool)]);
+    h.write(&[u8::from(o.tool), u8::from(o.gun_obstacles)]);
     h.write_usize(params.nodes);
     h.write_usize(params.k);
     h.write_f64(params.gaussian_share);

@@ -136,12 +136,14 @@ impl<'a> Query<'a> {
             let (chain, checks) = map.departure_counted(world, &q.ends[end].0, t);
             q.stats.checks += checks;
             let mut prev = END | end as Ref;
-            for d in chain {
+            for (k, d) in chain.into_iter().enumerate() {
                 let i = END | q.ends.len() as Ref;
                 let cost = map.motion.time(q.config(map, prev), &d);
                 q.ends.push((d, side, None));
                 let (from, to) = if side == Side::Start { (prev, i) } else { (i, prev) };
-                q.out_links.push(Link { from, to, cost, state: EdgeState::Valid, exempt: [Some(t), None] });
+                // Only the link at the weld has the target at an end.
+                let exempt = if k == 0 { [Some(t), None] } else { [None, None] };
+                q.out_links.push(Link { from, to, cost, state: EdgeState::Valid, exempt });
                 prev = i;
             }
             outer[end] = prev;

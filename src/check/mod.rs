@@ -3,8 +3,9 @@
 //! Entry point: [`check`], which returns a [`CheckReport`]. Nothing of the solver
 //! (`crate::solve`) is used; the checks rest on the cell, the robot models (forward
 //! kinematics, joint limits), the motion-time metric ([`MotionModel`]) and the collision
-//! primitives of [`crate::collide`] (configuration queries only: the segments are
-//! sampled here, not by [`World::segment_valid`]).
+//! primitives of [`crate::collide`] (configuration queries of the arm only: the segments
+//! are sampled here, not by [`World::segment_valid`], and the gun's approach-corridor
+//! rule is applied here with its own code, `gun.rs`).
 //!
 //! # What is checked (CONTRACT.md "`takt check`")
 //!
@@ -38,18 +39,21 @@
 //!    (gun included) moves more than [`SAMPLE_STEP`] (5 mm, half the collision module's
 //!    own resolution) between samples: `n = ceil(D / 5 mm)` steps, with `D` the
 //!    world's [`displacement_bound`](World::displacement_bound). Every sample is
-//!    checked with [`World::config_valid`], the endpoints included (each path point
-//!    once; a target point as its own target's configuration, below). Tool exemption
-//!    (the collision module's segment rule: a segment exempts the targets at its two
-//!    ends, applying while the TCP is within the exemption radius of one of them): each
-//!    sample names the *nearer* (by TCP position) of the segment's target endpoints as
-//!    its `at_target`, which gives the same verdict. Each target configuration is
-//!    checked at its own target. A segment needing more than
-//!    [`MAX_SAMPLES_PER_SEGMENT`] samples is reported as an error (it cannot come from
-//!    a real robot's joint ranges) instead of being checked for ever. Each colliding
-//!    segment is reported once, at its first colliding sample from the start, with what
-//!    collides ([`World::config_contacts`]). Robot–robot interference is not checked:
-//!    the contract asks for the obstacles, and robots share the cell in time.
+//!    checked, the endpoints included (each path point once; a target point as its own
+//!    target's configuration, below). The arm against the obstacles (full safety
+//!    margin) and self-collision come from [`World::config_valid`] of a world built
+//!    without the gun's obstacle tests ([`CollideOptions::gun_obstacles`] off); the gun
+//!    against the obstacles is checked here, with this module's own geometry (`gun.rs`),
+//!    under the **approach-corridor rule**: the part of the tip inside the corridor of a
+//!    target at one of the segment's ends (both ends count, the same at every sample)
+//!    ignores obstacles, the rest of the tip keeps the full margin, the gun body the
+//!    margin times the share of the tip outside the corridors. Each target
+//!    configuration is checked with its own target's corridor. A segment needing more
+//!    than [`MAX_SAMPLES_PER_SEGMENT`] samples is reported as an error (it cannot come
+//!    from a real robot's joint ranges) instead of being checked for ever. Each
+//!    colliding segment is reported once, at its first colliding sample from the start,
+//!    with what collides. Robot–robot interference is not checked: the contract asks
+//!    for the obstacles, and robots share the cell in time.
 //! 8. **Times**: each `time_from_prev` equals the cell metric's time for the segment
 //!    within [`TIME_TOL`] (1 ms); each robot's `motion_time` equals the sum of the
 //!    recomputed segment times and `busy_time` that plus the process times of its
@@ -68,9 +72,12 @@
 //! The name of the cell in the solution differing from the cell's is a warning: the
 //! robots and targets decide whether the solution fits the cell.
 
+mod gun;
+
 use crate::cell::reach::spin_count;
 use crate::cell::{Cell, CellRobot, Target};
-use crate::collide::World;
+use crate::collide::{CollideOptions, ToolModel, World};
+use gun::Obstacles;
 use crate::geom::{joints_to_deg, wrap_angle, Joints};
 use crate::motion::MotionModel;
 use crate::solution::{PathPoint, PointKind, Solution};
@@ -536,19 +543,47 @@ fn check_times(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mut Che
     }
 }
 
-fn contacts_text(world: &World, robot: usize, q: &Joints, at: Option<usize>) -> String {
-    let c = world.config_contacts(robot, q, at);
-    if c.is_empty() {
-        "it collides".to_string()
-    } else {
-        c.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ")
+/// The collision world of the arm and self-collision, the gun's own obstacle geometry.
+struct Checker<'a> {
+    cell: &'a Cell,
+    world: World,
+    obstacles: Obstacles,
+    /// Per cell robot: its gun (flange frame).
+    guns: Vec<ToolModel>,
+}
+
+impl<'a> Checker<'a> {
+    /// The checker of `cell`; `Err` says why it cannot be built (an input error).
+    fn new(cell: &'a Cell) -> Result<Checker<'a>, String> {
+        let world = World::with_options(cell, CollideOptions { gun_obstacles: false, ..CollideOptions::default() }).map_err(|e| e.to_string())?;
+        let obstacles = Obstacles::new(cell)?;
+        let guns = (0..cell.robots.len()).map(|r| world.tool_model(r).copied().unwrap_or(ToolModel { body: None, tip: None })).collect();
+        Ok(Checker { cell, world, obstacles, guns })
+    }
+
+    /// Whether robot `robot` at `q` is clear with the corridors of the cell targets
+    /// `targets`.
+    fn clear(&self, robot: usize, q: &Joints, targets: &[usize]) -> bool {
+        self.world.config_valid(robot, q, None) && self.gun_contact(robot, q, targets).is_none()
+    }
+
+    fn gun_contact(&self, robot: usize, q: &Joints, targets: &[usize]) -> Option<String> {
+        let frames: Vec<&Target> = targets.iter().map(|&t| &self.cell.targets[t]).collect();
+        self.obstacles.gun_contact(&self.cell.robots[robot], &self.guns[robot], q, &frames)
+    }
+
+    /// What robot `robot` at `q` collides with, for a message.
+    fn contacts_text(&self, robot: usize, q: &Joints, targets: &[usize]) -> String {
+        let mut c: Vec<String> = self.world.config_contacts(robot, q, None).iter().map(|c| c.to_string()).collect();
+        c.extend(self.gun_contact(robot, q, targets));
+        if c.is_empty() { "it collides".to_string() } else { c.join(", ") }
     }
 }
 
 /// Target configurations and densely sampled segments against the obstacles.
 fn check_collisions(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mut CheckReport) {
-    let world = match World::new(cell) {
-        Ok(w) => w,
+    let checker = match Checker::new(cell) {
+        Ok(c) => c,
         Err(e) => {
             rep.input_errors.push(format!("the cell's collision world cannot be built: {e}"));
             return;
@@ -562,14 +597,9 @@ fn check_collisions(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mu
             let PointKind::Target(id) = &p.kind else { continue };
             let Some(t) = cell.target_index(id) else { continue };
             rep.samples += 1;
-            if !world.config_valid(e.robot, &p.joints, Some(t)) {
+            if !checker.clear(e.robot, &p.joints, &[t]) {
                 collisions += 1;
-                rep.errors.push(format!(
-                    "robot {}: {}: the target configuration collides: {}",
-                    rp.name,
-                    point_label(&rp.path, i),
-                    contacts_text(&world, e.robot, &p.joints, Some(t))
-                ));
+                rep.errors.push(format!("robot {}: {}: the target configuration collides: {}", rp.name, point_label(&rp.path, i), checker.contacts_text(e.robot, &p.joints, &[t])));
             }
         }
     }
@@ -579,9 +609,9 @@ fn check_collisions(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mu
         let path = &sol.robots[e.index].path;
         if let [p] = path.as_slice() {
             rep.samples += 1;
-            if !matches!(p.kind, PointKind::Target(_)) && !world.config_valid(e.robot, &p.joints, None) {
+            if !matches!(p.kind, PointKind::Target(_)) && !checker.clear(e.robot, &p.joints, &[]) {
                 collisions += 1;
-                rep.errors.push(format!("robot {}: {}: the configuration collides: {}", sol.robots[e.index].name, point_label(path, 0), contacts_text(&world, e.robot, &p.joints, None)));
+                rep.errors.push(format!("robot {}: {}: the configuration collides: {}", sol.robots[e.index].name, point_label(path, 0), checker.contacts_text(e.robot, &p.joints, &[])));
             }
         }
         for to in 1..path.len() {
@@ -594,7 +624,7 @@ fn check_collisions(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mu
         }
     }
     rep.segments = jobs.len();
-    let results: Vec<(usize, Option<String>)> = jobs.par_iter().map(|job| check_segment(cell, sol, &world, &entries[job.entry], job)).collect();
+    let results: Vec<(usize, Option<String>)> = jobs.par_iter().map(|job| check_segment(&checker, sol, &entries[job.entry], job)).collect();
     for (samples, err) in results {
         rep.samples += samples;
         if let Some(msg) = err {
@@ -615,25 +645,23 @@ fn check_collisions(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mu
 
 /// Samples one segment; returns the samples checked and the error of its first
 /// colliding sample.
-fn check_segment(cell: &Cell, sol: &Solution, world: &World, e: &Entry<'_>, job: &SegmentJob) -> (usize, Option<String>) {
+fn check_segment(checker: &Checker<'_>, sol: &Solution, e: &Entry<'_>, job: &SegmentJob) -> (usize, Option<String>) {
     let rp = &sol.robots[e.index];
     let path = &rp.path;
     let (a, b) = (&path[job.to - 1].joints, &path[job.to].joints);
     let label = || format!("robot {}: segment {} → {}", rp.name, point_label(path, job.to - 1), point_label(path, job.to));
-    let d = world.displacement_bound(e.robot, a, b);
+    let d = checker.world.displacement_bound(e.robot, a, b);
     let n_f = (d / SAMPLE_STEP).ceil().max(1.0);
     if !(n_f.is_finite() && n_f <= MAX_SAMPLES_PER_SEGMENT as f64) {
         return (0, Some(format!("{}: too long to check: its robot points move up to {:.1} m, more than {MAX_SAMPLES_PER_SEGMENT} samples of {} mm", label(), d, SAMPLE_STEP * 1000.0)));
     }
     let n = n_f as usize;
-    // The targets at the segment's ends, with their positions in the robot's base frame.
-    let robot = e.cell_robot;
-    let to_base = robot.base.inverse();
+    // The targets at the segment's ends: their corridors hold at every sample.
     let end_target = |i: usize| match &path[i].kind {
-        PointKind::Target(id) => cell.target_index(id).map(|t| (t, to_base.transform_point(cell.targets[t].pose.translation))),
+        PointKind::Target(id) => checker.cell.target_index(id),
         _ => None,
     };
-    let ends = [end_target(job.to - 1), end_target(job.to)];
+    let ends: Vec<usize> = [end_target(job.to - 1), end_target(job.to)].into_iter().flatten().collect();
     let first = if job.with_start { 0 } else { 1 };
     let last = if job.with_end { n } else { n - 1 };
     let mut samples = 0;
@@ -646,9 +674,8 @@ fn check_segment(cell: &Cell, sol: &Solution, world: &World, e: &Entry<'_>, job:
             let s = i as f64 / n as f64;
             std::array::from_fn(|j| a[j] + (b[j] - a[j]) * s)
         };
-        let at = nearer_target(robot, &q, &ends);
         samples += 1;
-        if !world.config_valid(e.robot, &q, at) {
+        if !checker.clear(e.robot, &q, &ends) {
             let place = if i == 0 {
                 format!("at its start {}", point_label(path, job.to - 1))
             } else if i == n {
@@ -656,20 +683,8 @@ fn check_segment(cell: &Cell, sol: &Solution, world: &World, e: &Entry<'_>, job:
             } else {
                 format!("{:.1}% of the way (sample {i} of {n})", 100.0 * i as f64 / n as f64)
             };
-            return (samples, Some(format!("{} collides {place}: {} (joints {})", label(), contacts_text(world, e.robot, &q, at), fmt_joints_deg(&q))));
+            return (samples, Some(format!("{} collides {place}: {} (joints {})", label(), checker.contacts_text(e.robot, &q, &ends), fmt_joints_deg(&q))));
         }
     }
     (samples, None)
-}
-
-/// The segment end target nearer to the TCP at `q`, for the tool exemption.
-fn nearer_target(robot: &CellRobot, q: &Joints, ends: &[Option<(usize, glam::DVec3)>; 2]) -> Option<usize> {
-    match ends {
-        [None, None] => None,
-        [Some((t, _)), None] | [None, Some((t, _))] => Some(*t),
-        [Some((ta, pa)), Some((tb, pb))] => {
-            let tcp = robot.model.fk_tcp(q, &robot.tool).translation;
-            if (tcp - *pa).length() <= (tcp - *pb).length() { Some(*ta) } else { Some(*tb) }
-        }
-    }
 }
