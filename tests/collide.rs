@@ -1,4 +1,4 @@
-//! Collision checking: obstacles, margin, meshes, self-collision, the tool exemption,
+//! Collision checking: obstacles, margin, meshes, self-collision, the approach corridor,
 //! segments and their resolution bound, robot pairs, errors; an ignored benchmark.
 
 mod common;
@@ -475,33 +475,49 @@ fn certified_segments_agree_for_a_robot_of_mesh_hulls() {
     compare_segments(&world, &cell, 6, 90).expect("mesh model", 9, 2);
 }
 
-/// With the tool exemption named for one end (a weld target on a part), certification
-/// and the fixed-step check agree on segments arriving at and leaving the target, and on
-/// the same segments without the exemption.
+/// With the corridor of a target named for one end (a weld on a part), certification
+/// and the fixed-step check agree on segments arriving at and leaving the target from
+/// anywhere and from near its approach axis (back along it, a little off it and
+/// turned), and on the same segments without the corridor.
 #[test]
 fn certified_segments_agree_with_the_fixed_step_check_at_exempting_targets() {
     let mut cell = one_robot(FANUC, 0.05);
-    let tcp = cell.robots[0].model.fk_tcp(&ZERO, &cell.robots[0].tool);
+    let (model, tool) = (cell.robots[0].model.clone(), cell.robots[0].tool);
+    let tcp = model.fk_tcp(&ZERO, &tool);
     // A sheet whose face is at the zero configuration's TCP, and the weld there.
     cell.obstacles.push(boxed("part", [2.257 + 0.15, 0.0, 1.97], [0.3, 1.0, 1.0]));
     cell.obstacles.push(boxed("plate", [1.2, 0.9, 2.0], [0.8, 0.005, 0.6]));
     cell.targets.push(Target::new("T", tcp));
     let world = World::new(&cell).unwrap();
     assert!(world.target_clear(0, &ZERO, 0) && !world.config_valid(0, &ZERO, None));
-    let model = cell.robots[0].model.clone();
     let (lo, hi) = (model.lower_limits(), model.upper_limits());
     let mut rng = rand::rngs::StdRng::seed_from_u64(8);
+    // The IK solution nearest zero with the TCP `back` behind the weld along the axis,
+    // moved across it by up to 25 mm and turned by up to 6° about y and z.
+    let near_axis = |rng: &mut rand::rngs::StdRng| {
+        let (back, y, z) = (rng.random_range(0.02..0.3), rng.random_range(-0.025..0.025), rng.random_range(-0.025..0.025));
+        let turn = glam::DMat3::from_rotation_y(rng.random_range(-0.1..0.1)) * glam::DMat3::from_rotation_z(rng.random_range(-0.1..0.1));
+        let pose = Pose::new(turn * tcp.rotation, tcp.translation + DVec3::new(-back, y, z));
+        let mut sols = Vec::new();
+        model.ik_tcp(&pose, &tool, &mut sols);
+        let far = |q: &Joints| q.iter().map(|v| v * v).sum::<f64>();
+        sols.into_iter().min_by(|a, b| far(a).total_cmp(&far(b)))
+    };
     let mut tally = Tally::default();
     for k in 0..300 {
         let far: Joints = std::array::from_fn(|j| {
             let x = if k % 2 == 0 { rng.random_range(lo[j]..hi[j]) } else { rng.random_range(-0.4..0.4) };
             x.clamp(lo[j], hi[j])
         });
-        if !world.config_valid(0, &far, None) {
-            continue;
+        if world.config_valid(0, &far, None) {
+            for (a, b, exempt) in [(far, ZERO, [None, Some(0)]), (ZERO, far, [Some(0), None]), (far, ZERO, [None, None])] {
+                compare_one(&world, &a, &b, exempt, &mut tally);
+            }
         }
-        for (a, b, exempt) in [(far, ZERO, [None, Some(0)]), (ZERO, far, [Some(0), None]), (far, ZERO, [None, None])] {
-            compare_one(&world, &a, &b, exempt, &mut tally);
+        if let Some(near) = near_axis(&mut rng).filter(|q| world.config_valid(0, q, None)) {
+            for (a, b, exempt) in [(near, ZERO, [None, Some(0)]), (ZERO, near, [Some(0), None]), (far, near, [None, None])] {
+                compare_one(&world, &a, &b, exempt, &mut tally);
+            }
         }
     }
     tally.expect("exempting", 30, 2);

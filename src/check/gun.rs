@@ -231,7 +231,7 @@ mod tests {
         let t = Target::new("T", Pose::IDENTITY);
         let out = c.tip_outside(&across, &[&t, &t]);
         assert_eq!(out.len(), 2);
-        assert!((out[0].1 - 0.4).abs() < 1e-9 && (out[1].0 - 0.6).abs() < 1e-9, "{out:?}");
+        assert!((out[0].1 - 0.4).abs() < 1e-4 && (out[1].0 - 0.6).abs() < 1e-4, "{out:?}");
         assert_eq!(c.tip_outside(&across, &[]), vec![(0.0, 1.0)]);
     }
 }

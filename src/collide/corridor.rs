@@ -197,10 +197,11 @@ mod tests {
         // at 10 mm.
         let s = std::f64::consts::FRAC_1_SQRT_2;
         let c = clip(DVec3::ZERO, DVec3::new(0.1 * s, 0.0, -0.1 * s), R, &AXIS, &SIZE).unwrap();
-        assert!((c.0).abs() < 1e-12 && (c.1 - 0.010 / (0.1 * s)).abs() < 1e-9, "{c:?}");
+        // (Within the 1 µm the corridor is widened by.)
+        assert!((c.0).abs() < 1e-12 && (c.1 - 0.010 / (0.1 * s)).abs() < 1e-4, "{c:?}");
         // Across the axis, 50 mm back: inside over the middle 20 mm of its 100 mm.
         let c = clip(DVec3::new(-0.05, 0.0, -0.05), DVec3::new(0.05, 0.0, -0.05), R, &AXIS, &SIZE).unwrap();
-        assert!((c.0 - 0.4).abs() < 1e-9 && (c.1 - 0.6).abs() < 1e-9, "{c:?}");
+        assert!((c.0 - 0.4).abs() < 1e-4 && (c.1 - 0.6).abs() < 1e-4, "{c:?}");
     }
 
     #[test]

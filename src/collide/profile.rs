@@ -3,7 +3,7 @@
 //! `valgrind --tool=callgrind`, with `CG_N` configurations, `CG_NEAR` for
 //! configurations near the body).
 
-use crate::collide::config::FirstHit;
+use crate::collide::config::{FirstHit, TipPlaced};
 use crate::collide::world::Placement;
 use crate::collide::World;
 use crate::geom::Joints;
@@ -24,9 +24,9 @@ fn profile_phases() {
     let mut poses = vec![crate::geom::Pose::IDENTITY; r.model.links.len()];
     let calls = |c: &std::sync::atomic::AtomicU64, f: &mut dyn FnMut()| { let c0 = c.load(std::sync::atomic::Ordering::Relaxed); f(); (c.load(std::sync::atomic::Ordering::Relaxed) - c0) as f64 / qs.len() as f64 };
     let (ex, ph) = (&crate::collide::narrow::EXACT_CALLS, &crate::collide::narrow::PHASE_CALLS);
-    let po = calls(ph, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, false, &mut s); });
+    let po = calls(ph, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s); });
     let ps = calls(ph, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_self(r, &p, &mut s); });
-    let eo = calls(ex, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, false, &mut s); });
+    let eo = calls(ex, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s); });
     let es = calls(ex, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_self(r, &p, &mut s); });
     println!("per check: pair phases obstacles {po:.2} self {ps:.2}; parry calls obstacles {eo:.3} self {es:.3}");
     let mut best = [f64::MAX; 5];
@@ -35,7 +35,7 @@ fn profile_phases() {
         let v = [
             time(&mut || for q in &qs { r.model.fk_links(q, &mut poses); std::hint::black_box(&poses); }),
             time(&mut || for q in &qs { p.place(r, q); std::hint::black_box(&p); }),
-            time(&mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, false, &mut s); std::hint::black_box(s.found); }),
+            time(&mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s); std::hint::black_box(s.found); }),
             time(&mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_self(r, &p, &mut s); std::hint::black_box(s.found); }),
             time(&mut || for q in &qs { std::hint::black_box(world.config_valid(0, q, None)); }),
         ];
