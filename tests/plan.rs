@@ -1,5 +1,5 @@
 //! Step 3, collision-free paths: a query around a wall, the roadmap kept across
-//! queries, the disk cache, invalid endpoints, A* against Dijkstra, the tool exemption
+//! queries, the disk cache, invalid endpoints, A* against Dijkstra, the approach corridor
 //! at targets, parallel queries, `bench prm`; an ignored release benchmark.
 
 use glam::DVec3;
@@ -270,7 +270,7 @@ fn astar_finds_the_shortest_path_on_a_hand_made_graph() {
 }
 
 #[test]
-fn a_path_from_home_to_a_weld_target_uses_the_exemption_only_there() {
+fn a_path_from_home_to_a_weld_target_uses_the_corridor_only_there() {
     let cell = Cell::load(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/cells/p1.cell.json")).unwrap();
     let world = World::new(&cell).unwrap();
     let robot = 0;
@@ -296,16 +296,17 @@ fn a_path_from_home_to_a_weld_target_uses_the_exemption_only_there() {
         let exempt = [None, if i == last { Some(target) } else { None }];
         assert!(world.segment_valid(robot, &w[0], &w[1], exempt), "segment {i}");
     }
-    // The approach chain: the gun backed off along its axis, every step clear.
+    // The approach chain: the gun backed off along its axis, every step clear; only the
+    // step that leaves the weld has the target's corridor.
     let chain = map.departure(&world, &q, target);
     assert!(!chain.is_empty());
     let mut prev = q;
-    for c in &chain {
+    for (k, c) in chain.iter().enumerate() {
         assert!(world.config_valid(robot, c, None));
-        assert!(world.segment_valid(robot, &prev, c, [Some(target), None]));
+        assert!(world.segment_valid(robot, &prev, c, [(k == 0).then_some(target), None]), "step {k}");
         prev = *c;
     }
-    // Without the exemption the goal is in collision.
+    // Without the corridor the goal is in collision.
     assert_eq!(map.query(&world, &home, &q, [None, None], &limits()).status, PlanStatus::InvalidGoal);
 }
 
@@ -423,7 +424,7 @@ fn bench_prm_7000_nodes() {
 }
 
 /// `cargo test --release --test plan -- --ignored --nocapture`: queries between the
-/// weld configurations of R1 in the demo cell p4 (the tool exemption at both ends), on a
+/// weld configurations of R1 in the demo cell p4 (the approach corridors at both ends), on a
 /// lazily validated 5,000-node roadmap: success, via points, time and work per query.
 #[test]
 #[ignore]

@@ -502,7 +502,7 @@ impl Best {
 
 impl World {
     /// Certifies the segment `a → b` of robot `r` cut into `n` steps, with the tool
-    /// exemption of the targets `exempt` (module docs); `None` when the fixed-step check
+    /// approach corridors of the targets `exempt` (module docs); `None` when the fixed-step check
     /// must decide (too few steps, no constraints).
     pub(crate) fn certify(&self, r: &RobotEntry, a: &Joints, b: &Joints, n: usize, exempt: [Option<usize>; 2]) -> Option<SegmentReport> {
         let cons = r.cert.as_ref()?;
@@ -560,7 +560,7 @@ impl World {
 
     /// Places `q` and appends its radius row (constraints outside `done`, each refined up
     /// to `cs.need`) to the slab; where a gap is below margin + slack, the fixed-step
-    /// rule's configuration check with the exemption `decide` decides (`None`: the start,
+    /// rule's configuration check with the corridors of `decide` decides (`None`: the start,
     /// not checked).
     #[allow(clippy::too_many_arguments)]
     fn eval_point(&self, r: &RobotEntry, cons: &Constraints, place: &mut Placement, cs: &mut CertScratch, q: Joints, done: u64, decide: Option<[Option<usize>; 2]>) -> Point {

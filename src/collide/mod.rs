@@ -40,11 +40,25 @@
 //! obstacles: it cannot move, and robots commonly stand on or against fixtures; it is
 //! tested against other robots and against the robot's own distal links.
 //!
-//! **Tool exemption.** The gun tip must touch the part at the robot's own target and
-//! nowhere else. A query may name a target (`at_target`, a segment's `exempt` ends):
-//! while the TCP is within [`EXEMPT_RADIUS`] (150 mm) of that target's position, the tip
-//! ignores obstacles and the gun body is checked without margin (plain intersection).
-//! Anywhere else, and for every other target, tip and body keep the full margin.
+//! **Approach corridor.** The gun tip must touch the part at the robot's own target,
+//! and reach it along the target's approach axis. A query may name targets
+//! (`at_target`, a segment's two `exempt` ends: the targets at the segment's ends, and
+//! only those); each has a *corridor*: the solid cylinder about its approach axis (the
+//! target frame's z axis) of radius `settings.approach_radius` `R` (default 20 mm),
+//! from `R` past the target to `settings.approach_depth` `D` (default 150 mm) back
+//! along the axis. The tip's axis (TCP to its back end) is clipped against each named
+//! corridor shrunk by the tip radius (radius `R − r`, from `R − r` past the target to
+//! `D − r` back; `corridor.rs`, closed form): the tip over the clipped part lies inside
+//! the corridor and ignores obstacles; the rest of the tip, up to three shorter
+//! cylinders, is checked with the full margin. The gun body keeps the margin times the
+//! share of the tip's length outside the corridors: the full margin wherever the tip is
+//! not on an approach, none (but no intersection) with the whole tip in a corridor, as
+//! at the weld. That relaxation is needed (at the corner welds of p3 and p4, approached
+//! at 45° into the fillet of floor pan and sill, the body stands 30–40 mm from both
+//! sheets at the weld) and follows the tip: a body near the part is only allowed while
+//! the tip is on the approach. What is checked moves continuously with the
+//! configuration, so there is no switch a sampling step can jump over; the arm keeps
+//! the full margin always. With no target named, every body keeps the full margin.
 //!
 //! **Self-collision.** Between bodies (links, gun, tip) of one robot with at least two
 //! moving joints between them; adjacent links (one joint) and bodies rigid with each
@@ -64,7 +78,8 @@
 //! part of the robot's clearance from below at a few grid configurations and how fast
 //! it can shrink along the segment (per-joint reach, per piece and slice), proves whole
 //! stretches clear with [`CERT_SLACK`] (0.2 mm) to spare, and leaves the configuration
-//! check to decide wherever a clearance bound is below the margin; an exhaustive test
+//! check to decide wherever a clearance bound is below the margin (so near a named
+//! target, where the tip is in the part, grid point by grid point); an exhaustive test
 //! holds it equal to [`World::segment_check_dense`] on whole roadmaps.
 //!
 //! # Phases of a check

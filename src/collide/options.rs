@@ -7,9 +7,9 @@ use super::CollideError;
 pub const TOOL_RADIUS: f64 = 0.060;
 
 /// Length of the gun's tip (electrode arm and cap), the part of the tool that may touch
-/// the part at the robot's own target: the body stops this far short of the TCP along
-/// the TCP z axis (metres; 100 mm, so a gun tilted up to 45° off the sheet normal clears
-/// the sheet with its body).
+/// the part, inside the approach corridor of the robot's own target: the body stops this
+/// far short of the TCP along the TCP z axis (metres; 100 mm, so at a weld a gun tilted
+/// up to 45° off the sheet normal clears the sheet with its body).
 pub const TOOL_STANDOFF: f64 = 0.100;
 
 /// Radius of the tip: a thin cylinder along the TCP z axis over the last

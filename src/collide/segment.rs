@@ -60,8 +60,9 @@ impl World {
 
     /// True when the straight joint-space segment `a → b` of robot `robot` is clear at
     /// the resolution of the module rule (`a` itself assumed valid, not checked).
-    /// `exempt`: targets whose tool exemption applies (typically the targets at `a` and
-    /// at `b`; see [`World::config_valid`]).
+    /// `exempt`: targets whose approach corridors apply at every configuration of the
+    /// segment: the targets at `a` and at `b`, and no other (see the module docs of
+    /// `collide` and [`World::config_valid`]).
     pub fn segment_valid(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2]) -> bool {
         self.segment_check(robot, a, b, exempt).valid
     }

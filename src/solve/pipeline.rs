@@ -25,7 +25,7 @@ use std::time::Instant;
 /// Plans a collision-free joint-space path between two configurations of one robot.
 pub trait EdgePlanner: Sync {
     /// Via points strictly between `a` and `b` and the path's motion time, or `None` when
-    /// no path was found. `exempt` names the targets at the two ends (tool exemption).
+    /// no path was found. `exempt` names the targets at the two ends (their approach corridors apply).
     fn plan(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2]) -> Option<(Vec<Joints>, f64)>;
 
     /// Called after each round's edges are decided: a planner that reports its progress
@@ -140,7 +140,7 @@ fn plan_edges(plan: &Plan) -> Vec<EdgeKey> {
     out
 }
 
-/// The target a node of robot `r` stands at, if any (for the tool exemption).
+/// The target a node of robot `r` stands at, if any (for its approach corridor).
 fn target_of(problem: &Problem, r: usize, n: NodeId) -> Option<usize> {
     match problem.nodes[r][n as usize] {
         NodeKind::Home => None,

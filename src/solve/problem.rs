@@ -103,7 +103,7 @@ impl Problem {
     }
 
     /// Builds the problem of `cell`; with a collision world, configurations that collide
-    /// at their own target (tool exemption applied) are left out, and a target whose
+    /// at their own target (with that target's approach corridor) are left out, and a target whose
     /// configurations all collide is unreachable for that robot.
     pub fn build_checked(cell: &Cell, world: Option<&crate::collide::World>) -> Result<Problem, ProblemError> {
         if cell.robots.is_empty() {

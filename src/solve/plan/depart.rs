@@ -18,7 +18,7 @@ impl Roadmap {
     /// configurations with the TCP backed off further and further along its own z axis
     /// (the approach axis), at the [`DEPART_DISTANCES`]; read backwards it is the
     /// approach. Each link of the chain is the IK solution nearest (in motion time) to
-    /// the one before, collision-free without any exemption, and joined to it by a
+    /// the one before, collision-free without any corridor, and joined to it by a
     /// valid straight segment: the first one from `q` with `target`'s approach corridor
     /// (the segment has the target at one end), the others without (as `takt check`
     /// sees a segment between two via points). Empty when not even the first works.

@@ -37,7 +37,7 @@
 //! `q₁` and a `q₂` drawn around it (standard deviation
 //! [`RoadmapParams::gaussian_sigma`] seconds of motion per joint); the pair is kept when
 //! exactly one of them is valid, which puts nodes next to obstacles. Only valid
-//! configurations become nodes (checked with `config_valid` and no target exemption).
+//! configurations become nodes (checked with `config_valid` and no target's corridor).
 //! Samples come in chunks, each with its own random stream derived from the seed, so a
 //! roadmap does not depend on the number of threads. When a query finds no path the
 //! roadmap grows: more uniform samples and samples around the query's start and goal.
@@ -53,14 +53,19 @@
 //!
 //! # Query
 //!
-//! The start and the goal are checked (joint limits, `config_valid` with their target
-//! exemptions); if the straight segment between them is valid that is the answer.
-//! Otherwise, an end at a target gets a departure (approach) chain
-//! ([`Roadmap::departure`]): the gun backed off along its approach axis in steps
-//! ([`DEPART_DISTANCES`]), since a weld inside a body is seldom seen from a random node.
-//! Every end and chain configuration is linked to its [`QueryLimits::connect_k`] nearest
-//! nodes (with the target exemption on the segments that touch the target; these query
-//! links are never stored in the roadmap), and A* runs on motion time with the
+//! The start and the goal are checked (joint limits, `config_valid` with their targets'
+//! approach corridors); if the straight segment between them is valid that is the
+//! answer. Otherwise, an end at a target gets a chain along its approach axis
+//! ([`Roadmap::departure`]): the gun backed off along the axis in steps
+//! ([`DEPART_DISTANCES`]), the departure from a start at a target and, read backwards,
+//! the approach to a goal at a target. The tip may be inside the part only within the
+//! corridor about the axis, so a weld is left and reached along it; a random node
+//! seldom sees the weld, the chain's outer end usually does. Only the chain's link at
+//! the weld has the target at an end, so only that one gets the corridor (exactly as
+//! `takt check` sees the segments of the written path). Every end and chain
+//! configuration is linked to its [`QueryLimits::connect_k`] nearest nodes (with the
+//! target's corridor on the links from the start and into the goal themselves; these
+//! query links are never stored in the roadmap), and A* runs on motion time with the
 //! admissible heuristic `time(q, goal)`. The edges of the path it returns are then
 //! checked, the ends first (they fail most); an invalid edge is marked and A* runs
 //! again (classic lazy PRM). With no path left the roadmap grows, half uniform and half
@@ -72,7 +77,9 @@
 //! the straight segment between them is valid, drop the configurations between),
 //! [`QueryLimits::shortcut_tries`] times, then vertex reduction (drop each intermediate
 //! configuration whose neighbours see each other). The motion time never grows: the
-//! metric satisfies the triangle inequality.
+//! metric satisfies the triangle inequality. A shortcut is the same straight-segment
+//! check (a corridor only on a segment from the start or into the goal), so it can drop
+//! an approach chain only for a segment that itself keeps the corridor rule.
 
 pub mod astar;
 mod bench;

@@ -26,7 +26,7 @@ struct Query<'a> {
     limits: &'a QueryLimits,
     /// The query's configurations: 0 the start, 1 the goal, then the departure chain
     /// from the start and the approach chain to the goal when they are at targets; with
-    /// the side and the target exempted at each.
+    /// the side and the target whose corridor applies at each.
     ends: Vec<(Joints, Side, Option<usize>)>,
     /// Links leaving a query configuration.
     out_links: Vec<Link>,
@@ -41,7 +41,7 @@ impl Roadmap {
     /// A collision-free path from `start` to `goal`, growing the roadmap (by
     /// `limits.grow_by` nodes per round, half of them around the start and the goal, up
     /// to `limits.max_nodes`) while it has none. `exempt`: the targets at the start and
-    /// at the goal (the tool exemption applies near them, on the segments that leave the
+    /// at the goal (their approach corridors apply on the segments that leave the
     /// start and reach the goal); `None` for a home or another free configuration.
     /// `world` must be the collision world the roadmap was built with.
     ///

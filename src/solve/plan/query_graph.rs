@@ -14,7 +14,7 @@ pub(super) const END: Ref = 1 << 31;
 
 /// A query-only edge: from a start-side configuration (to a roadmap node or a goal-side
 /// configuration), or from a roadmap node into a goal-side configuration. Never stored
-/// in the roadmap: the target exemptions make it belong to this query.
+/// in the roadmap: the targets' corridors make it belong to this query.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Link {
     pub from: Ref,
@@ -22,7 +22,7 @@ pub(super) struct Link {
     /// Motion time (seconds).
     pub cost: f64,
     pub state: EdgeState,
-    /// The targets exempted along the segment.
+    /// The targets whose corridors apply along the segment.
     pub exempt: [Option<usize>; 2],
 }
 

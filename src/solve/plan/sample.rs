@@ -51,7 +51,7 @@ pub(crate) struct Sampled {
     pub checks: u64,
 }
 
-/// Up to `draw.want` valid configurations of robot `robot` (no target exemption),
+/// Up to `draw.want` valid configurations of robot `robot` (no target's corridor),
 /// drawn from random stream `draw.stream` of `draw.seed`; gives up after about
 /// `draw.max_tries` attempts. `found(n)` hears after every batch how many it has.
 pub(crate) fn valid_samples(world: &World, robot: usize, space: &JointSpace, spec: &SampleSpec<'_>, draw: Draw, found: &mut dyn FnMut(usize)) -> Sampled {

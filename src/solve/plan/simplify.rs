@@ -4,7 +4,7 @@
 //! A path is a list of configurations, start first and goal last, joined by straight
 //! joint-space segments. Both passes ask `valid(a, b, from_start, to_goal)` whether the
 //! straight segment `a → b` is clear; `from_start` / `to_goal` say whether `a` is the
-//! path's start and `b` its goal, so the caller can apply the target exemptions there.
+//! path's start and `b` its goal, so the caller can apply the targets' approach corridors there.
 //! Neither pass lengthens a path under a metric with the triangle inequality.
 
 use crate::geom::Joints;
