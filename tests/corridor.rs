@@ -236,3 +236,83 @@ fn the_corridor_limits_are_the_cells_settings() {
     cell.settings.approach_radius = 0.005;
     assert!(!World::new(&cell).unwrap().target_clear(0, &ZERO, 0));
 }
+
+/// The largest distance of the TCP from the approach axis of its segment's end targets
+/// while the tip intersects an obstacle, over every segment of the solutions named in
+/// `TAKT_CORRIDOR_SOLUTIONS` (`cell.json=solution.json` pairs, comma separated), sampled
+/// every millimetre (box and cylinder obstacles):
+/// `TAKT_CORRIDOR_SOLUTIONS=assets/cells/p3.cell.json=/tmp/p3.sol.json cargo test
+/// --release --test corridor -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn tcp_off_the_approach_axis_while_the_tip_is_in_an_obstacle() {
+    let Ok(list) = std::env::var("TAKT_CORRIDOR_SOLUTIONS") else { return };
+    for pair in list.split(',') {
+        let (cell_path, sol_path) = pair.split_once('=').expect("cell=solution");
+        let cell = Cell::load(cell_path).unwrap();
+        let sol = Solution::load(Path::new(sol_path)).unwrap();
+        let e = excursion(&cell, &sol);
+        println!("{sol_path}: {} samples with the tip in an obstacle; TCP off the axis at most {:.3} mm ({})", e.samples, e.worst * 1000.0, e.at);
+    }
+}
+
+/// What [`excursion`] found.
+struct Excursion {
+    samples: usize,
+    worst: f64,
+    at: String,
+}
+
+/// See [`tcp_off_the_approach_axis_while_the_tip_is_in_an_obstacle`].
+fn excursion(cell: &Cell, sol: &Solution) -> Excursion {
+    use parry3d::math::Pose as PPose;
+    use parry3d::shape::{Cuboid, Cylinder, SharedShape};
+    let world = World::new(cell).unwrap();
+    let solids: Vec<(PPose, SharedShape)> = cell
+        .obstacles
+        .iter()
+        .map(|o| {
+            let p = o.shape.pose();
+            let pose = PPose::from_parts(p.translation.as_vec3(), glam::Quat::from_mat3(&p.rotation.as_mat3()));
+            match &o.shape {
+                ObstacleShape::Box { size, .. } => (pose, SharedShape::new(Cuboid::new((*size * 0.5).as_vec3()))),
+                ObstacleShape::Cylinder { radius, length, .. } => (pose * PPose::from_parts(glam::Vec3::ZERO, glam::Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)), SharedShape::new(Cylinder::new(*length as f32 * 0.5, *radius as f32))),
+                ObstacleShape::Mesh { .. } => panic!("meshes are not measured"),
+            }
+        })
+        .collect();
+    let mut out = Excursion { samples: 0, worst: 0.0, at: "nowhere".into() };
+    for rp in &sol.robots {
+        let r = cell.robot_index(&rp.name).unwrap();
+        let robot = &cell.robots[r];
+        let tip = world.tool_model(r).unwrap().tip.expect("a gun with a tip");
+        let (len, radius) = ((tip.to - tip.from).length(), tip.radius);
+        let targets: Vec<Option<&Target>> = rp.path.iter().map(|p| if let PointKind::Target(id) = &p.kind { cell.target_index(id).map(|t| &cell.targets[t]) } else { None }).collect();
+        for (i, w) in rp.path.windows(2).enumerate() {
+            let (a, b) = (&w[0].joints, &w[1].joints);
+            let n = (world.displacement_bound(r, a, b) / 0.001).ceil().max(1.0) as usize;
+            for k in 0..=n {
+                let q: Joints = std::array::from_fn(|j| a[j] + (b[j] - a[j]) * k as f64 / n as f64);
+                let flange = robot.base.mul(&robot.model.fk(&q));
+                let (front, back) = (flange.transform_point(tip.to), flange.transform_point(tip.from));
+                let pose = PPose::from_parts(((front + back) * 0.5).as_vec3(), glam::Quat::from_rotation_arc(glam::Vec3::Y, (front - back).normalize().as_vec3()));
+                let cyl = Cylinder::new(len as f32 * 0.5, radius as f32);
+                let inside = solids.iter().any(|(p, s)| parry3d::query::intersection_test(&pose, &cyl, p, s.as_ref()).unwrap().intersecting);
+                if !inside {
+                    continue;
+                }
+                out.samples += 1;
+                let off = |t: &Target| {
+                    let (u, d) = (t.pose.z_axis(), front - t.pose.translation);
+                    (d - u * d.dot(u)).length()
+                };
+                let nearest = [targets[i], targets[i + 1]].into_iter().flatten().map(off).fold(f64::INFINITY, f64::min);
+                if nearest > out.worst {
+                    out.worst = nearest;
+                    out.at = format!("robot {} segment {} → {}, {:.1} %", rp.name, i, i + 1, 100.0 * k as f64 / n as f64);
+                }
+            }
+        }
+    }
+    out
+}

@@ -330,9 +330,13 @@ impl World {
     }
 
     /// Whether the part `cut` of the tip (piece `k`, a cylinder) comes within the margin
-    /// of an obstacle: the same tests on the shorter cylinder.
+    /// of an obstacle: the same tests on the shorter cylinder (a part too short for f32
+    /// has no volume and hits nothing).
     fn tip_part_hits(&self, r: &RobotEntry, p: &Placement, k: usize, cut: TipCut, placed: &PlacedObstacle, geom: &ObstacleGeom) -> bool {
         let Some(Prim { core: Core::Cylinder { axis, radius, .. }, .. }) = r.shapes.pieces[k].vol.prim else { return true };
+        if cut.half_len <= 0.0 {
+            return false;
+        }
         let axes = p.obbs[k].axes;
         let vol = Volumes::round(cut.center, axes, axis, radius, cut.half_len, 0.0);
         if !aabb_overlap(cut.center, vol.obb.aabb_half() + Vec3::splat(self.margin), placed.aabb_center, placed.aabb_half) {
