@@ -109,7 +109,9 @@ fn defaults_fill_what_is_left_out() {
     assert_eq!(cell.robots[0].tool, Pose::IDENTITY);
     assert_eq!(cell.robots[0].home, [0.0; 6]);
     let s = cell.settings;
-    assert_eq!((s.alpha, s.beta, s.metric, s.safety_margin, s.seed, s.seconds), (1.0, 1.0, Metric::MaxJointTime, 0.05, 1, 10.0));
+    // The acceleration-true metric is the default; the paper's eq. (6) must be asked for.
+    assert_eq!((s.alpha, s.beta, s.metric, s.safety_margin, s.seed, s.seconds), (1.0, 1.0, Metric::Trapezoid, 0.05, 1, 10.0));
+    assert_eq!((s.approach_radius, s.approach_depth), (0.020, 0.150));
     assert!(cell.obstacles.is_empty() && cell.meta.is_empty());
 }
 
@@ -335,7 +337,7 @@ fn several_problems_are_reported_at_once() {
         "robots[1] (name \"R1\").name: duplicate robot name \"R1\", also robots[0] (name \"R1\")",
         "targets[1] (id \"W002\").process_time: must not be negative (found -2 s)",
         "targets[2] (id \"W003\").robots[0]: unknown robot \"R2\" (robots in the cell: R1)",
-        "targets[2] (id \"W003\").spin_step: must be more than 0° and at most 360° (found 400°)",
+        "targets[2] (id \"W003\").spin_step: must be from 0.1° to 360° (found 400°)",
         "targets[3].id: empty id",
         "obstacles[0] (name \"table\").box.size[1]: must be positive (found 0 mm)",
         "obstacles[1] (name \"post\").cylinder.radius: must be positive (found -5 mm)",

@@ -1,0 +1,184 @@
+//! Bad input at the command line: budgets and thread counts beyond what can run,
+//! outputs that are the command's own input or not regular files, negative sizes —
+//! each a clear message and exit 2, never a panic, and the user's files untouched.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+const CELL: &str = "tests/fixtures/cells/two_robots.cell.json";
+
+fn takt(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_takt")).args(args).output().expect("run takt")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Exit 2 with a message containing every one of `words`, and no panic.
+fn refused(o: &Output, words: &[&str]) {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+    for w in words {
+        assert!(e.contains(w), "'{w}' missing in: {e}");
+    }
+}
+
+#[test]
+fn budgets_beyond_the_limit_are_refused_naming_it() {
+    refused(&takt(&["solve", CELL, "--no-plan", "--seconds", "1e20"]), &["--seconds", "30 days"]);
+    refused(&takt(&["solve", CELL, "--no-plan", "--seconds", "-1"]), &["--seconds"]);
+    let mtsp = "../shared/bench/mtsplib";
+    if Path::new(mtsp).is_dir() {
+        let file = std::fs::read_dir(mtsp).unwrap().filter_map(|e| e.ok()).map(|e| e.path()).find(|p| p.extension().is_some_and(|x| x == "tsp"));
+        if let Some(f) = file {
+            refused(&takt(&["bench", "mtsp", f.to_str().unwrap(), "--salesmen", "2", "--seconds", "1e20"]), &["--seconds", "30 days"]);
+        }
+    }
+    refused(&takt(&["bench", "paper", "--seconds", "1e20"]), &["--seconds"]);
+    // The cell's own budget is checked when the cell is read.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(CELL).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    doc["settings"]["seconds"] = serde_json::json!(1e20);
+    let p = dir.path().join("c.cell.json");
+    std::fs::write(&p, doc.to_string()).unwrap();
+    refused(&takt(&["solve", p.to_str().unwrap(), "--no-plan"]), &["settings.seconds", "30 days"]);
+}
+
+#[test]
+fn thread_counts_that_cannot_start_are_refused() {
+    refused(&takt(&["solve", CELL, "--no-plan", "--threads", "100000", "--seconds", "1"]), &["--threads", "256"]);
+    refused(&takt(&["bench", "paper", "--threads", "100000"]), &["--threads"]);
+}
+
+#[test]
+fn an_output_that_is_the_input_is_refused_and_the_input_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let cell = dir.path().join("c.cell.json");
+    std::fs::copy(CELL, &cell).unwrap();
+    let before = std::fs::read(&cell).unwrap();
+    let c = cell.to_str().unwrap();
+    refused(&takt(&["solve", c, "--no-plan", "--seconds", "1", "--out", c]), &["--out", "input"]);
+    // Through another spelling of the same path too.
+    let other = dir.path().join(".").join("c.cell.json");
+    refused(&takt(&["solve", c, "--no-plan", "--seconds", "1", "--out", other.to_str().unwrap()]), &["--out", "input"]);
+    refused(&takt(&["render", c, "--out", c]), &["--out", "input"]);
+    assert_eq!(std::fs::read(&cell).unwrap(), before, "the cell is untouched");
+    assert!(!dir.path().join("c.cell.json.bak").exists());
+}
+
+#[cfg(unix)]
+#[test]
+fn an_output_that_is_a_pipe_is_refused_and_stays_a_pipe() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("out.json");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("skipping: mkfifo is not available");
+        return;
+    }
+    refused(&takt(&["solve", CELL, "--no-plan", "--seconds", "1", "--out", fifo.to_str().unwrap()]), &["--out", "not a regular file"]);
+    refused(&takt(&["render", CELL, "--out", fifo.to_str().unwrap()]), &["--out", "not a regular file"]);
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+}
+
+#[test]
+fn a_negative_size_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    refused(&takt(&["render", CELL, "--out", out.to_str().unwrap(), "--size", "-5x10"]), &["--size"]);
+    assert!(!out.exists());
+}
+
+/// A URDF variant of the built-in FANUC written next to nothing else (no meshes).
+fn urdf_variant(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> String {
+    let text = std::fs::read_to_string("assets/robots/fanuc-r2000ic-165f.urdf").unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, edit(text)).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+const J6_LIMIT: &str = r#"<limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="4.537856055185257"/>"#;
+
+#[test]
+fn urdfs_that_would_hang_or_overflow_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let pose = ["--pose", "1500,0,1200,180,0,0"];
+    // A detached part of the tree closed on itself (fixed joints A → B → A, C under A).
+    let cycle = urdf_variant(dir.path(), "cycle.urdf", |t| {
+        t.replace(
+            "</robot>",
+            r#"<link name="A"/><link name="B"/><link name="C"/>
+  <joint name="ab" type="fixed"><parent link="A"/><child link="B"/></joint>
+  <joint name="ba" type="fixed"><parent link="B"/><child link="A"/></joint>
+  <joint name="ac" type="fixed"><parent link="A"/><child link="C"/></joint>
+</robot>"#,
+        )
+    });
+    let mut args = vec!["ik", cycle.as_str()];
+    args.extend(pose);
+    refused(&takt(&args), &["cycle"]);
+    // Elements nested 100,000 deep (the XML parser recurses per level).
+    let deep = urdf_variant(dir.path(), "deep.urdf", |t| t.replacen("<link name=\"link_1\">", &format!("<link name=\"link_1\">{}{}", "<a>".repeat(100_000), "</a>".repeat(100_000)), 1));
+    let mut args = vec!["ik", deep.as_str()];
+    args.extend(pose);
+    refused(&takt(&args), &["nest"]);
+    // Limits of ±1e300 (the IK enumerates extra turns within the limits).
+    let wide = urdf_variant(dir.path(), "wide.urdf", |t| t.replace(J6_LIMIT, r#"<limit lower="-1e300" upper="1e300" effort="0" velocity="4.5"/>"#));
+    let mut args = vec!["ik", wide.as_str()];
+    args.extend(pose);
+    refused(&takt(&args), &["joint_6", "turns"]);
+    // A speed of 1e-308 rad/s (times would overflow to infinity).
+    let slow = urdf_variant(dir.path(), "slow.urdf", |t| t.replace(J6_LIMIT, r#"<limit lower="-6.28" upper="6.28" effort="0" velocity="1e-308"/>"#));
+    let mut args = vec!["ik", slow.as_str()];
+    args.extend(pose);
+    refused(&takt(&args), &["joint_6", "velocity"]);
+}
+
+#[test]
+fn a_spin_step_too_fine_to_sample_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(CELL).unwrap()).unwrap();
+    doc["targets"][0]["spin_step"] = serde_json::json!(1e-7);
+    let p = dir.path().join("c.cell.json");
+    std::fs::write(&p, doc.to_string()).unwrap();
+    refused(&takt(&["validate", p.to_str().unwrap()]), &["spin_step", "0.1°"]);
+}
+
+#[test]
+fn tsplib_sizes_beyond_memory_and_a_node_twice_in_one_set_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let huge = dir.path().join("huge.tsp");
+    std::fs::write(&huge, "NAME : huge\nTYPE : TSP\nDIMENSION : 1000000000000\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\nEOF\n").unwrap();
+    refused(&takt(&["bench", "mtsp", huge.to_str().unwrap(), "--salesmen", "2", "--seconds", "1"]), &["DIMENSION", "1000000"]);
+    let sets = dir.path().join("sets.gtsp");
+    std::fs::write(&sets, "NAME : s\nTYPE : GTSP\nDIMENSION : 3\nGTSP_SETS : 1000000000000000\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nEOF\n").unwrap();
+    refused(&takt(&["bench", "gtsp", sets.to_str().unwrap(), "--seconds", "1"]), &["GTSP_SETS"]);
+    let twice = dir.path().join("twice.gtsp");
+    std::fs::write(
+        &twice,
+        "NAME : t\nTYPE : GTSP\nDIMENSION : 3\nGTSP_SETS : 2\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nGTSP_SET_SECTION\n1 1 1 -1\n2 2 3 -1\nEOF\n",
+    )
+    .unwrap();
+    refused(&takt(&["bench", "gtsp", twice.to_str().unwrap(), "--seconds", "1"]), &["listed twice in set 1"]);
+}
+
+#[test]
+fn an_array_of_the_wrong_length_names_its_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let base: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(CELL).unwrap()).unwrap();
+    for (edit, field, counts) in [
+        ((|d: &mut serde_json::Value| d["targets"][0]["xyz"] = serde_json::json!([1, 2, 3, 4])) as fn(&mut serde_json::Value), "targets[0].xyz", "invalid length 4"),
+        (|d: &mut serde_json::Value| d["robots"][0]["home"] = serde_json::json!([0, 0, 0, 0, 0, 0, 0]), "robots[0].home", "invalid length 7"),
+        (|d: &mut serde_json::Value| d["targets"][0]["wpr"] = serde_json::json!([180, 0]), "targets[0].wpr", "invalid length 2"),
+    ] {
+        let mut doc = base.clone();
+        edit(&mut doc);
+        let p = dir.path().join("c.cell.json");
+        std::fs::write(&p, serde_json::to_string_pretty(&doc).unwrap()).unwrap();
+        refused(&takt(&["validate", p.to_str().unwrap()]), &[field, counts]);
+    }
+}
