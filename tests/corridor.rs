@@ -74,7 +74,7 @@ fn solution(cell: &Cell, points: &[(Option<&str>, Joints)]) -> Solution {
     let all: Vec<(Option<&str>, Joints)> = std::iter::once(home).chain(points.iter().copied()).chain(std::iter::once(home)).collect();
     for (i, &(id, joints)) in all.iter().enumerate() {
         let time_from_prev = if i == 0 { 0.0 } else { motion.time(&all[i - 1].1, &joints) };
-        path.push(PathPoint { kind: kind(id, i, all.len()), joints, time_from_prev });
+        path.push(PathPoint::new(kind(id, i, all.len()), joints, time_from_prev));
     }
     let motion_time: f64 = path.iter().map(|p| p.time_from_prev).sum();
     let targets: Vec<String> = points.iter().filter_map(|p| p.0.map(String::from)).collect();
@@ -88,7 +88,9 @@ fn solution(cell: &Cell, points: &[(Option<&str>, Joints)]) -> Solution {
         cycle_time: busy,
         total_motion: motion_time,
         collision_free: true,
+        metric: Some(cell.settings.metric),
         robots: vec![RobotPath { name: robot.name.clone(), motion_time, busy_time: busy, targets, path }],
+        interlocks: Vec::new(),
         solver: SolverInfo { name: "test".into(), seed: 0, seconds: 0.0, iterations: 0, roadmaps_from_cache: None, planned_segments: None },
     }
 }

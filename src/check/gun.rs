@@ -202,6 +202,8 @@ fn solid(index: usize, name: &str, shape: &ObstacleShape) -> Result<Solid, Strin
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::collide::{CollideOptions, World};
+    use rand::{RngExt, SeedableRng};
 
     fn corridor() -> Obstacles {
         Obstacles { solids: Vec::new(), margin: 0.05, radius: 0.020, depth: 0.150 }
@@ -233,5 +235,38 @@ mod tests {
         assert_eq!(out.len(), 2);
         assert!((out[0].1 - 0.4).abs() < 1e-4 && (out[1].0 - 0.6).abs() < 1e-4, "{out:?}");
         assert_eq!(c.tip_outside(&across, &[]), vec![(0.0, 1.0)]);
+    }
+
+    /// This module's rule and the collision module's agree configuration by configuration
+    /// near the welds of p3 (the arm from a world without the gun's obstacle tests, the
+    /// gun here; against `World::config_valid` with the target's corridor): TCPs from
+    /// 30 mm past each weld to 300 mm back, up to 30 mm off the axis, turned up to 9°.
+    #[test]
+    fn the_rule_agrees_with_the_collision_modules() {
+        let cell = Cell::load(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/cells/p3.cell.json")).unwrap();
+        let world = World::new(&cell).unwrap();
+        let arm = World::with_options(&cell, CollideOptions { gun_obstacles: false, ..CollideOptions::default() }).unwrap();
+        let obstacles = Obstacles::new(&cell).unwrap();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(12);
+        let (mut valid, mut invalid) = (0, 0);
+        let mut sols = Vec::new();
+        for (t, target) in cell.targets.iter().enumerate() {
+            let Some(r) = cell.robots.iter().position(|r| target.allows(&r.name)) else { continue };
+            let robot = &cell.robots[r];
+            let gun = *world.tool_model(r).unwrap();
+            for _ in 0..40 {
+                let along = rng.random_range(-0.03..0.3);
+                let across = DVec3::new(rng.random_range(-0.03..0.03), rng.random_range(-0.03..0.03), -along);
+                let turn = glam::DMat3::from_rotation_x(rng.random_range(-0.15..0.15)) * glam::DMat3::from_rotation_y(rng.random_range(-0.15..0.15));
+                let pose = Pose::new(target.pose.rotation * turn, target.pose.transform_point(across));
+                robot.model.ik_tcp(&robot.base.inverse().mul(&pose), &robot.tool, &mut sols);
+                for q in &sols {
+                    let ours = arm.config_valid(r, q, None) && obstacles.gun_contact(robot, &gun, q, &[target]).is_none();
+                    assert_eq!(ours, world.config_valid(r, q, Some(t)), "target {} at {q:?}", target.id);
+                    if ours { valid += 1 } else { invalid += 1 }
+                }
+            }
+        }
+        assert!(valid > 200 && invalid > 200, "{valid} valid, {invalid} invalid");
     }
 }
