@@ -26,7 +26,7 @@ struct Query<'a> {
     limits: &'a QueryLimits,
     /// The query's configurations: 0 the start, 1 the goal, then the departure chain
     /// from the start and the approach chain to the goal when they are at targets; with
-    /// the side and the target exempted at each.
+    /// the side and the target whose corridor applies at each.
     ends: Vec<(Joints, Side, Option<usize>)>,
     /// Links leaving a query configuration.
     out_links: Vec<Link>,
@@ -41,7 +41,7 @@ impl Roadmap {
     /// A collision-free path from `start` to `goal`, growing the roadmap (by
     /// `limits.grow_by` nodes per round, half of them around the start and the goal, up
     /// to `limits.max_nodes`) while it has none. `exempt`: the targets at the start and
-    /// at the goal (the tool exemption applies near them, on the segments that leave the
+    /// at the goal (their approach corridors apply on the segments that leave the
     /// start and reach the goal); `None` for a home or another free configuration.
     /// `world` must be the collision world the roadmap was built with.
     ///
@@ -136,12 +136,14 @@ impl<'a> Query<'a> {
             let (chain, checks) = map.departure_counted(world, &q.ends[end].0, t);
             q.stats.checks += checks;
             let mut prev = END | end as Ref;
-            for d in chain {
+            for (k, d) in chain.into_iter().enumerate() {
                 let i = END | q.ends.len() as Ref;
                 let cost = map.motion.time(q.config(map, prev), &d);
                 q.ends.push((d, side, None));
                 let (from, to) = if side == Side::Start { (prev, i) } else { (i, prev) };
-                q.out_links.push(Link { from, to, cost, state: EdgeState::Valid, exempt: [Some(t), None] });
+                // Only the link at the weld has the target at an end.
+                let exempt = if k == 0 { [Some(t), None] } else { [None, None] };
+                q.out_links.push(Link { from, to, cost, state: EdgeState::Valid, exempt });
                 prev = i;
             }
             outer[end] = prev;
