@@ -48,8 +48,7 @@
 //!    [`MAX_SAMPLES_PER_SEGMENT`] samples is reported as an error (it cannot come from
 //!    a real robot's joint ranges) instead of being checked for ever. Each colliding
 //!    segment is reported once, at its first colliding sample from the start, with what
-//!    collides ([`World::config_contacts`]). Robot–robot interference is not checked:
-//!    the contract asks for the obstacles, and robots share the cell in time.
+//!    collides ([`World::config_contacts`]).
 //! 8. **Times**: each `time_from_prev` equals the cell metric's time for the segment
 //!    within [`TIME_TOL`] (1 ms); each robot's `motion_time` equals the sum of the
 //!    recomputed segment times and `busy_time` that plus the process times of its
@@ -64,6 +63,10 @@
 //!    collision-checked by its solver"; `false` with every segment clear is only a
 //!    [warning](CheckReport::warnings): the solution is valid (a `--no-plan` solve that
 //!    happens to be clear).
+//! 10. **Robot pairs, zones and the nominal timeline** (`check_robots.rs`, its own
+//!    dense sampling): stretches of two robots that hold no common zone never come
+//!    closer than the margin, the zone order cannot deadlock, the planned waits follow
+//!    the interlocks.
 //!
 //! The name of the cell in the solution differing from the cell's is a warning: the
 //! robots and targets decide whether the solution fits the cell.
@@ -204,6 +207,11 @@ pub fn check(cell: &Cell, sol: &Solution) -> CheckReport {
     }
     check_times(cell, sol, &entries, &mut rep);
     check_collisions(cell, sol, &entries, &mut rep);
+    if rep.input_errors.is_empty() {
+        if let Ok(world) = World::new(cell) {
+            rep.errors.extend(crate::check_robots::check_robot_pairs(cell, sol, &world));
+        }
+    }
     rep
 }
 

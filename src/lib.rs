@@ -10,6 +10,7 @@ mod atomic;
 pub mod bench;
 pub mod cell;
 pub mod check;
+pub mod check_robots;
 pub mod collide;
 pub mod export;
 pub mod cli;

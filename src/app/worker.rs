@@ -386,7 +386,12 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
     let result = &outcome.result;
     let via = |r: usize, a, b| outcome.via(r, a, b);
     let info = crate::solution::SolverInfo { roadmaps_from_cache: Some(from_cache), planned_segments: Some(outcome.edges_planned), ..solver_info(req.solver, s.seed, result) };
-    let solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, outcome.collision_free());
+    let mut solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, outcome.collision_free());
+    out.stage("coordinating the robots (zones and waits)");
+    let coord = crate::solve::coord::coordinate(cell, &world, &mut solution, crate::solve::coord::Coordination::default())?;
+    if !coord.unresolved.is_empty() {
+        warnings.push(format!("{} robot–robot conflict(s) with a robot at home (not collision-free): {}", coord.unresolved.len(), coord.unresolved.iter().take(3).cloned().collect::<Vec<_>>().join("; ")));
+    }
     let roadmaps = planner
         .into_roadmaps()
         .iter()

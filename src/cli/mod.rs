@@ -151,6 +151,11 @@ pub enum Command {
         /// Search threads (default: all cores).
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Robot–robot interference: aware (default), post (zones and waits after
+        /// planning) or off (ignored; the solution is then not collision-free when robots
+        /// can interfere).
+        #[arg(long, default_value = "aware")]
+        coordination: String,
     },
     /// Validates a solution against its cell, independently of the solver.
     Check {
@@ -302,8 +307,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Robots { json } => kinematics::robots(json),
         Command::Validate { cell, json } => cell_cmd::validate(&cell, json),
         Command::Import { cell, csv, out } => cell_cmd::import(&cell, &csv, out.as_deref()),
-        Command::Solve { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads } => {
-            solve_cmd::run(solve_cmd::SolveArgs { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads })
+        Command::Solve { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads, coordination } => {
+            solve_cmd::run(solve_cmd::SolveArgs { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads, coordination })
         }
         Command::Check { cell, solution, json } => check_cmd::check(&cell, &solution, json),
         Command::Demo { name, list, out } => demo::demo(name.as_deref(), list, out.as_deref()),

@@ -3,6 +3,7 @@
 
 use super::cell_cmd::load_checked;
 use super::{out, CliError};
+use crate::solve::coord::{coordinate, Coordination};
 use crate::solve::output::{solution_from_plan, solver_info};
 use crate::solve::problem::Problem;
 use crate::solve::sequence::{solve, SolverKind, SolverOptions};
@@ -36,6 +37,8 @@ pub struct SolveArgs {
     pub json: bool,
     /// Search threads (0 = all cores).
     pub threads: usize,
+    /// Robot–robot coordination: `aware`, `post` or `off`.
+    pub coordination: String,
 }
 
 fn check_number(name: &str, v: Option<f64>, positive: bool) -> Result<(), CliError> {
@@ -54,6 +57,7 @@ pub fn run(a: SolveArgs) -> Result<(), CliError> {
     check_number("alpha", a.alpha, false)?;
     check_number("beta", a.beta, false)?;
     check_number("seconds", a.seconds, true)?;
+    let mode = Coordination::from_name(&a.coordination).ok_or_else(|| CliError::bad_input(format!("--coordination: unknown mode '{}' (expected aware, post or off)", a.coordination)))?;
     let cell = load_checked(&a.cell)?;
     let weights = Weights { alpha: a.alpha.unwrap_or(cell.settings.alpha), beta: a.beta.unwrap_or(cell.settings.beta) };
     if weights.alpha + weights.beta <= 0.0 {
@@ -62,7 +66,7 @@ pub fn run(a: SolveArgs) -> Result<(), CliError> {
     let seconds = a.seconds.unwrap_or(cell.settings.seconds);
     let seed = a.seed.unwrap_or(cell.settings.seed);
     if !a.no_plan {
-        return run_pipeline(&a, &cell, kind, weights, seconds, seed);
+        return run_pipeline(&a, &cell, kind, weights, seconds, seed, mode);
     }
     let problem = Problem::build(&cell).map_err(|e| CliError::bad_input(format!("{}: {e}", a.cell.display())))?;
 
@@ -103,7 +107,8 @@ fn finish(a: &SolveArgs, solution: &crate::solution::Solution, header: &[String]
 
 /// The full pipeline (steps 1–3): collision world, problem without colliding
 /// configurations, roadmaps (cached on disk), iterated solve/check/plan.
-fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64) -> Result<(), CliError> {
+#[allow(clippy::too_many_arguments)]
+fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64, mode: Coordination) -> Result<(), CliError> {
     use crate::collide::World;
     use crate::solve::output::solution_with_paths;
     use crate::solve::pipeline::{self, PipelineOptions};
@@ -133,12 +138,38 @@ fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weigh
     let via = |r: usize, x, y| outcome.via(r, x, y);
     let from_cache = cached.iter().filter(|c| **c).count();
     let info = crate::solution::SolverInfo { roadmaps_from_cache: Some(from_cache), planned_segments: Some(outcome.edges_planned), ..solver_info(kind, seed, result) };
-    let solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, true);
-    let header = [
+    let mut solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, true);
+    let cycle_alone = solution.cycle_time;
+    let coord = coordinate(cell, &world, &mut solution, mode).map_err(|e| CliError::failed(format!("{name}: {e}")))?;
+    let mut header = vec![
         run_header(cell, kind, &format!("{} iterations, {} rounds, {:.1} s, seed {seed}", result.iterations, outcome.rounds, result.seconds)),
         format!("roadmaps: {from_cache} of {} loaded from the cache; {} segments checked, {} planned around obstacles", cell.robots.len(), outcome.edges_checked, outcome.edges_planned),
+        format!(
+            "coordination {}: {} conflicting stretch pairs between {} robot pairs, {} zones, total wait {:.3} s, cycle {:.3} s alone → {:.3} s ({:.2} s)",
+            mode.name(),
+            coord.conflicts,
+            coord.pairs_in_conflict,
+            coord.zones,
+            coord.total_wait,
+            cycle_alone,
+            solution.cycle_time,
+            coord.seconds
+        ),
     ];
-    finish(a, &solution, &header, "every segment collision-free")
+    for line in coord.unresolved.iter().take(10) {
+        header.push(format!("warning: unresolved: {line}"));
+    }
+    if coord.unresolved.len() > 10 {
+        header.push(format!("warning: … and {} more unresolved conflicts", coord.unresolved.len() - 10));
+    }
+    let closing = if solution.collision_free {
+        "every segment collision-free, robots coordinated"
+    } else if mode == Coordination::Off {
+        "segments clear of obstacles; robots may interfere (--coordination off): collision_free false"
+    } else {
+        "segments clear of obstacles, but robots can meet a neighbour standing at home: collision_free false"
+    };
+    finish(a, &solution, &header, closing)
 }
 
 /// A node of robot `r` for messages: "home" or the target id.

@@ -11,7 +11,10 @@
 //!   same answer from every configuration of the resolution rule
 //!   ([`World::segment_steps`], [`World::joint_reach`], [`World::displacement_bound`],
 //!   [`SegmentOrder`]).
-//! - [`World::robot_robot_valid`], [`World::robot_robot_contacts`]: two robots.
+//! - [`World::robot_robot_valid`], [`World::robot_robot_clear`] (another margin),
+//!   [`World::robot_robot_contacts`]: two robots; [`World::segments_conflict`]: two robots
+//!   on joint segments at any relative timing, sound by subdivision (`swept.rs`);
+//!   [`World::robot_bounds`].
 //! - [`World::home_problems`], [`World::check_homes`], [`home_problems`]: the cell's homes.
 //! - [`World::checks`]: configuration checks counted over all threads (benchmarks).
 //!
@@ -107,6 +110,7 @@ mod profile;
 mod robot_robot;
 mod robot_shapes;
 mod segment;
+mod swept;
 mod world;
 
 pub use certify::{CERT_SLACK, MAX_CONSTRAINTS};
@@ -116,4 +120,5 @@ pub use home::home_problems;
 pub use options::{CollideOptions, EXEMPT_RADIUS, MAX_LINKS, MAX_PIECES, RESOLUTION, SELF_MARGIN, TIP_RADIUS, TOOL_RADIUS, TOOL_STANDOFF};
 pub use robot_shapes::{BodyKind, ToolCylinder, ToolModel};
 pub use segment::{SegmentOrder, SegmentReport, MAX_SEGMENT_STEPS};
+pub use swept::{SweptConflict, SWEPT_MAX_TESTS, SWEPT_RESOLUTION};
 pub use world::World;

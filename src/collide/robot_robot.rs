@@ -16,8 +16,20 @@ impl World {
     /// True when robot `r1` at `q1` and robot `r2` at `q2` stay at least the safety
     /// margin apart. `false` for an unknown index, `r1 == r2`, or non-finite joints.
     pub fn robot_robot_valid(&self, r1: usize, q1: &Joints, r2: usize, q2: &Joints) -> bool {
+        self.robot_robot_clear(r1, q1, r2, q2, f64::from(self.margin))
+    }
+
+    /// True when robot `r1` at `q1` and robot `r2` at `q2` stay at least `margin`
+    /// (metres) apart: [`World::robot_robot_valid`] with another margin (the swept
+    /// queries of `swept.rs` inflate it by how far the robots can move). `false` for an
+    /// unknown index, `r1 == r2`, non-finite joints or a margin that is not a finite
+    /// number ≥ 0.
+    pub fn robot_robot_clear(&self, r1: usize, q1: &Joints, r2: usize, q2: &Joints, margin: f64) -> bool {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return false;
+        }
         let mut found = false;
-        self.robot_robot(r1, q1, r2, q2, &mut |_, _| {
+        self.robot_robot(r1, q1, r2, q2, margin as f32, &mut |_, _| {
             found = true;
             true
         })
@@ -29,7 +41,7 @@ impl World {
     /// safety margin, named from `r1`'s side (`link` is `r1`'s body).
     pub fn robot_robot_contacts(&self, r1: usize, q1: &Joints, r2: usize, q2: &Joints) -> Vec<Contact> {
         let mut pairs: Vec<(usize, usize)> = Vec::new();
-        let ok = self.robot_robot(r1, q1, r2, q2, &mut |a, b| {
+        let ok = self.robot_robot(r1, q1, r2, q2, self.margin, &mut |a, b| {
             if !pairs.contains(&(a, b)) {
                 pairs.push((a, b));
             }
@@ -47,7 +59,7 @@ impl World {
 
     /// Calls `hit(body1, body2)` for colliding body pairs until it returns `true`.
     /// `None` when the query is malformed.
-    fn robot_robot(&self, r1: usize, q1: &Joints, r2: usize, q2: &Joints, hit: &mut dyn FnMut(usize, usize) -> bool) -> Option<()> {
+    fn robot_robot(&self, r1: usize, q1: &Joints, r2: usize, q2: &Joints, m: f32, hit: &mut dyn FnMut(usize, usize) -> bool) -> Option<()> {
         if r1 == r2 {
             return None;
         }
@@ -55,7 +67,6 @@ impl World {
         if !q1.iter().chain(q2).all(|v| v.is_finite()) {
             return None;
         }
-        let m = self.margin;
         with_scratch(|s| {
             let [p1, p2] = s;
             p1.place(e1, q1);

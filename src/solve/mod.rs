@@ -8,6 +8,7 @@
 //! file all become one; the solvers in [`sequence`] never know which.
 
 pub mod configs;
+pub mod coord;
 pub mod eval;
 pub mod instance;
 pub mod output;

@@ -1,0 +1,261 @@
+//! The robot–robot part of `takt check` (CONTRACT.md "The shared timeline …"): the
+//! promise of `collision_free` between robots, verified with its own dense sampling and
+//! nothing of the solver's coordination code.
+//!
+//! # What is checked
+//!
+//! 1. **Zone order** (per robot, walking its path): a zone a robot acquires is one of
+//!    the `interlocks` and names the robot; a robot never acquires while it holds a zone
+//!    (hold and wait is what makes deadlocks possible; without it a robot that holds
+//!    zones never waits, so the zones cannot deadlock); it never acquires a zone twice
+//!    nor releases one it does not hold; every zone is released by the end of its path
+//!    (at the latest on arriving home).
+//! 2. **Nominal timeline**: arrival = previous departure + `time_from_prev`, departure =
+//!    arrival + process time + `wait`; no zone is held by two robots at once in it (1 ms
+//!    slack): the planned waits are the ones the interlocks need.
+//! 3. **Interference**: a path is elements, each standing point and each segment. A
+//!    robot holds, standing at point `p`, the zones held after the releases at `p`; on the
+//!    segment leaving `p`, those plus the ones acquired at `p`. Every pair of elements of
+//!    two robots that hold no common zone is checked over its whole motion: both are
+//!    sampled so that no robot point moves more than [`SAMPLE_STEP`] (5 mm) between
+//!    samples (a point is one sample), and every pair of samples whose bounding boxes
+//!    come within the margin is tested with [`World::robot_robot_valid`] (the cell's safety
+//!    margin). Each interfering robot pair is reported with the path points and the
+//!    nominal times of its first few element pairs, and how many more there are.
+
+use crate::cell::Cell;
+use crate::check::SAMPLE_STEP;
+use crate::collide::World;
+use crate::geom::Joints;
+use crate::solution::{PathPoint, PointKind, Solution};
+use rayon::prelude::*;
+
+/// Element pairs reported per interfering robot pair (the rest are counted).
+pub const REPORTED_PER_PAIR: usize = 3;
+
+/// The most samples an element may need; beyond it the element is reported, not checked.
+const MAX_SAMPLES: usize = 200_000;
+
+/// Slack of the nominal-timeline zone check (seconds).
+const TIME_SLACK: f64 = 1e-3;
+
+/// One robot of the solution as this check sees it.
+struct Robot<'a> {
+    name: &'a str,
+    index: usize,
+    path: &'a [PathPoint],
+    /// Per element: the zones held (sorted).
+    held: Vec<Vec<&'a str>>,
+    /// Per element: nominal start and end time.
+    times: Vec<(f64, f64)>,
+    /// Per element: samples (configuration, bounds).
+    samples: Vec<Vec<(Joints, [f64; 3], [f64; 3])>>,
+    /// Per element: bounds of all its samples.
+    hull: Vec<([f64; 3], [f64; 3])>,
+}
+
+fn point_label(path: &[PathPoint], i: usize) -> String {
+    match path.get(i).map(|p| &p.kind) {
+        Some(PointKind::Home) => format!("path[{i}] (home)"),
+        Some(PointKind::Target(id)) => format!("path[{i}] (target {id})"),
+        _ => format!("path[{i}]"),
+    }
+}
+
+fn element_label(path: &[PathPoint], e: usize) -> String {
+    if e % 2 == 0 {
+        format!("at {}", point_label(path, e / 2))
+    } else {
+        format!("on {} → {}", point_label(path, e / 2), point_label(path, e / 2 + 1))
+    }
+}
+
+fn boxes_near(a: &([f64; 3], [f64; 3]), b: &([f64; 3], [f64; 3]), m: f64) -> bool {
+    (0..3).all(|k| a.0[k] - m <= b.1[k] && b.0[k] - m <= a.1[k])
+}
+
+/// Checks the robot–robot promise of `sol` (see the module docs); one error line per
+/// problem. Robots unknown to the cell are skipped (the main check reports them).
+pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<String> {
+    let mut errors = Vec::new();
+    let mut robots: Vec<Robot<'_>> = Vec::new();
+    for rp in &sol.robots {
+        let Some(index) = cell.robot_index(&rp.name) else { continue };
+        if rp.path.is_empty() {
+            continue;
+        }
+        let path = rp.path.as_slice();
+        // Zone order and held zones per element.
+        let mut held: Vec<&str> = Vec::new();
+        let mut per_element: Vec<Vec<&str>> = Vec::with_capacity(2 * path.len());
+        for (p, point) in path.iter().enumerate() {
+            for z in &point.release {
+                match held.iter().position(|h| h == z) {
+                    Some(k) => {
+                        held.remove(k);
+                    }
+                    None => errors.push(format!("robot {}: {} releases zone {z}, which it does not hold", rp.name, point_label(path, p))),
+                }
+            }
+            let mut standing = held.clone();
+            standing.sort_unstable();
+            per_element.push(standing);
+            if p + 1 == path.len() {
+                break;
+            }
+            if !point.acquire.is_empty() && !held.is_empty() {
+                errors.push(format!(
+                    "robot {}: {} acquires {} while holding {}: a robot that waits for a zone must hold none (hold and wait can deadlock)",
+                    rp.name,
+                    point_label(path, p),
+                    point.acquire.join(", "),
+                    held.join(", ")
+                ));
+            }
+            for z in &point.acquire {
+                match sol.interlocks.iter().find(|i| &i.zone == z) {
+                    None => errors.push(format!("robot {}: {} acquires zone {z}, which is not in interlocks", rp.name, point_label(path, p))),
+                    Some(i) if !i.robots.contains(&rp.name) => {
+                        errors.push(format!("robot {}: {} acquires zone {z}, whose interlock names only {}", rp.name, point_label(path, p), i.robots.join(", ")))
+                    }
+                    _ => {}
+                }
+                if held.contains(&z.as_str()) {
+                    errors.push(format!("robot {}: {} acquires zone {z} a second time", rp.name, point_label(path, p)));
+                } else {
+                    held.push(z);
+                }
+            }
+            let mut moving = held.clone();
+            moving.sort_unstable();
+            per_element.push(moving);
+        }
+        if !held.is_empty() {
+            errors.push(format!("robot {}: the path ends holding zone(s) {}: every zone acquired must be released by the time the robot is home", rp.name, held.join(", ")));
+        }
+        // Nominal times.
+        let mut times = Vec::with_capacity(per_element.len());
+        let mut t = 0.0;
+        for (p, point) in path.iter().enumerate() {
+            if p > 0 {
+                times.push((t, t + point.time_from_prev));
+                t += point.time_from_prev;
+            }
+            let process = match &point.kind {
+                PointKind::Target(id) => cell.target_index(id).map_or(0.0, |k| cell.targets[k].process_time),
+                _ => 0.0,
+            };
+            times.push((t, t + process + point.wait));
+            t += process + point.wait;
+        }
+        // Samples.
+        let mut samples = Vec::with_capacity(per_element.len());
+        let mut hull = Vec::with_capacity(per_element.len());
+        for e in 0..per_element.len() {
+            let (a, b) = if e % 2 == 0 { (path[e / 2].joints, path[e / 2].joints) } else { (path[e / 2].joints, path[e / 2 + 1].joints) };
+            let d = world.displacement_bound(index, &a, &b);
+            let n = (d / SAMPLE_STEP).ceil().max(if e % 2 == 0 { 0.0 } else { 1.0 });
+            if !(n.is_finite() && n <= MAX_SAMPLES as f64) {
+                errors.push(format!("robot {}: {}: too long to check against the other robots", rp.name, element_label(path, e)));
+                samples.push(Vec::new());
+                hull.push(([0.0; 3], [0.0; 3]));
+                continue;
+            }
+            let n = n as usize;
+            let list: Vec<(Joints, [f64; 3], [f64; 3])> = (0..=n)
+                .filter_map(|i| {
+                    let s = if n == 0 { 0.0 } else { i as f64 / n as f64 };
+                    let q: Joints = std::array::from_fn(|j| a[j] + (b[j] - a[j]) * s);
+                    world.robot_bounds(index, &q).map(|(lo, hi)| (q, lo, hi))
+                })
+                .collect();
+            let mut h = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+            for (_, lo, hi) in &list {
+                for k in 0..3 {
+                    h.0[k] = h.0[k].min(lo[k]);
+                    h.1[k] = h.1[k].max(hi[k]);
+                }
+            }
+            samples.push(list);
+            hull.push(h);
+        }
+        robots.push(Robot { name: &rp.name, index, path, held: per_element, times, samples, hull });
+    }
+    check_nominal_zones(&robots, &mut errors);
+    let m = world.safety_margin();
+    for a in 0..robots.len() {
+        for b in a + 1..robots.len() {
+            let (ra, rb) = (&robots[a], &robots[b]);
+            let pairs: Vec<(usize, usize)> = (0..ra.held.len())
+                .flat_map(|x| (0..rb.held.len()).map(move |y| (x, y)))
+                .filter(|&(x, y)| !ra.held[x].iter().any(|z| rb.held[y].contains(z)) && boxes_near(&ra.hull[x], &rb.hull[y], m))
+                .collect();
+            let hits: Vec<(usize, usize, usize, usize)> = pairs
+                .par_iter()
+                .filter_map(|&(x, y)| {
+                    for (i, (qa, lo_a, hi_a)) in ra.samples[x].iter().enumerate() {
+                        if !boxes_near(&(*lo_a, *hi_a), &rb.hull[y], m) {
+                            continue;
+                        }
+                        for (k, (qb, lo_b, hi_b)) in rb.samples[y].iter().enumerate() {
+                            if boxes_near(&(*lo_a, *hi_a), &(*lo_b, *hi_b), m) && !world.robot_robot_valid(ra.index, qa, rb.index, qb) {
+                                return Some((x, y, i, k));
+                            }
+                        }
+                    }
+                    None
+                })
+                .collect();
+            for &(x, y, i, k) in hits.iter().take(REPORTED_PER_PAIR) {
+                let when = |r: &Robot<'_>, e: usize, i: usize| {
+                    let (t0, t1) = r.times[e];
+                    let n = r.samples[e].len().saturating_sub(1).max(1);
+                    let t = if e % 2 == 1 { t0 + (t1 - t0) * i as f64 / n as f64 } else { t0 };
+                    if e % 2 == 1 { format!("t ≈ {t:.3} s") } else { format!("{t0:.3}–{t1:.3} s") }
+                };
+                errors.push(format!(
+                    "robots {} and {} interfere (closer than {:.0} mm, no common zone): {} {} (nominal {}) and {} {} (nominal {})",
+                    ra.name,
+                    rb.name,
+                    m * 1000.0,
+                    ra.name,
+                    element_label(ra.path, x),
+                    when(ra, x, i),
+                    rb.name,
+                    element_label(rb.path, y),
+                    when(rb, y, k)
+                ));
+            }
+            if hits.len() > REPORTED_PER_PAIR {
+                errors.push(format!("robots {} and {} interfere at {} more pairs of path stretches", ra.name, rb.name, hits.len() - REPORTED_PER_PAIR));
+            }
+        }
+    }
+    errors
+}
+
+/// No zone held by two robots at once on the nominal timeline.
+fn check_nominal_zones(robots: &[Robot<'_>], errors: &mut Vec<String>) {
+    // (zone, robot, from, to) hold intervals: maximal runs of elements holding it.
+    let mut holds: Vec<(&str, usize, f64, f64)> = Vec::new();
+    for (r, robot) in robots.iter().enumerate() {
+        for e in 0..robot.held.len() {
+            for &z in &robot.held[e] {
+                match holds.last_mut() {
+                    Some(h) if h.0 == z && h.1 == r && (h.3 - robot.times[e].0).abs() < 1e-12 => h.3 = robot.times[e].1,
+                    _ => holds.push((z, r, robot.times[e].0, robot.times[e].1)),
+                }
+            }
+        }
+    }
+    for (i, a) in holds.iter().enumerate() {
+        for b in &holds[i + 1..] {
+            if a.0 == b.0 && a.1 != b.1 && a.2 < b.3 - TIME_SLACK && b.2 < a.3 - TIME_SLACK {
+                errors.push(format!(
+                    "nominal timeline: robots {} ({:.3}–{:.3} s) and {} ({:.3}–{:.3} s) both hold zone {} (the waits do not follow the interlocks)",
+                    robots[a.1].name, a.2, a.3, robots[b.1].name, b.2, b.3, a.0
+                ));
+            }
+        }
+    }
+}

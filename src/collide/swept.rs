@@ -1,0 +1,195 @@
+//! Swept robot–robot queries: can robot 1 somewhere on its joint segment `a0 → a1` and
+//! robot 2 somewhere on its segment `b0 → b1` come closer than a margin, at *any*
+//! relative timing? ([`World::segments_conflict`]; a robot standing still is the
+//! segment `q → q`.) Also the world-frame bounds of a robot ([`World::robot_bounds`]).
+//!
+//! # The rule (sound, no sampling gaps)
+//!
+//! No point of a robot moves more than `D = Σ_j r_j·|Δq_j|` along a joint segment
+//! ([`World::displacement_bound`]; linear in the segment, so a sub-segment of fraction
+//! `f` has `f·D`). Every configuration of a sub-segment is within `D/2` (per robot
+//! point) of the sub-segment's middle configuration. Hence a pair of sub-segments is
+//! **clear** when the two robots at the two middles keep `margin + (D₁ + D₂)/2`
+//! ([`World::robot_robot_clear`]): any pair of configurations of the two sub-segments
+//! then keeps `margin`. Otherwise the sub-segment with the larger `D` is halved and both
+//! halves are examined (depth first). When both sub-segments move at most the
+//! resolution (`SWEPT_RESOLUTION`, 5 mm) and are still not proven clear, the pair is
+//! declared a conflict: the answer is conservative by at most the resolution (a pair
+//! reported in conflict comes within `margin + resolution`; a pair reported clear never
+//! comes within `margin`).
+//!
+//! Broad phase: the first test is the two whole segments with the margin inflated by
+//! `(D₁ + D₂)/2`, which the robot–robot query decides first from the bodies' bounding
+//! boxes (the swept bounding boxes of the bodies); far-apart pairs end there.
+//!
+//! Allocation-free: the subdivision stack is a fixed array on the call stack.
+
+use super::world::with_scratch;
+use super::World;
+use crate::geom::Joints;
+
+/// The resolution of the swept queries (metres): sub-segments are no longer halved once
+/// both robots move at most this along them.
+pub const SWEPT_RESOLUTION: f64 = 0.005;
+
+/// The most sub-segment pairs one swept query examines; beyond it the pair is reported
+/// in conflict (conservative) instead of running on.
+pub const SWEPT_MAX_TESTS: usize = 1 << 20;
+
+/// The deepest subdivision stack (each level halves one of the two segments).
+const STACK: usize = 192;
+
+/// Where a swept query found the two robots too close: the fractions along each
+/// segment of the middles of the two smallest sub-segments not proven clear.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweptConflict {
+    /// Fraction along robot 1's segment (0 = `a0`, 1 = `a1`).
+    pub s1: f64,
+    /// Fraction along robot 2's segment.
+    pub s2: f64,
+}
+
+/// The configuration at fraction `s` of `a → b`.
+#[inline]
+fn lerp(a: &Joints, b: &Joints, s: f64) -> Joints {
+    std::array::from_fn(|j| a[j] + (b[j] - a[j]) * s)
+}
+
+impl World {
+    /// Can robot `r1` on its segment `a0 → a1` and robot `r2` on `b0 → b1` come closer
+    /// than `margin` (metres) at some relative timing? `None` when proven clear for every
+    /// pair of configurations; otherwise where (see the module rule: conservative by at
+    /// most [`SWEPT_RESOLUTION`]). A malformed query (unknown robot, `r1 == r2`,
+    /// non-finite joints or margin) is reported as a conflict at the starts.
+    #[allow(clippy::too_many_arguments)]
+    pub fn segments_conflict(&self, r1: usize, a0: &Joints, a1: &Joints, r2: usize, b0: &Joints, b1: &Joints, margin: f64) -> Option<SweptConflict> {
+        let start = SweptConflict { s1: 0.0, s2: 0.0 };
+        let d1 = self.displacement_bound(r1, a0, a1);
+        let d2 = self.displacement_bound(r2, b0, b1);
+        if !(d1.is_finite() && d2.is_finite() && margin.is_finite() && margin >= 0.0) || r1 == r2 || r1 >= self.robots.len() || r2 >= self.robots.len() {
+            return Some(start);
+        }
+        let res = SWEPT_RESOLUTION;
+        // (lo1, hi1, lo2, hi2) fractions.
+        let mut stack = [(0.0f64, 0.0f64, 0.0f64, 0.0f64); STACK];
+        stack[0] = (0.0, 1.0, 0.0, 1.0);
+        let mut len = 1usize;
+        let mut tests = 0usize;
+        while len > 0 {
+            len -= 1;
+            let (lo1, hi1, lo2, hi2) = stack[len];
+            let (m1, m2) = (0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
+            let (e1, e2) = (d1 * (hi1 - lo1), d2 * (hi2 - lo2));
+            tests += 1;
+            let (q1, q2) = (lerp(a0, a1, m1), lerp(b0, b1, m2));
+            if self.robot_robot_clear(r1, &q1, r2, &q2, margin + 0.5 * (e1 + e2)) {
+                continue;
+            }
+            if (e1 <= res && e2 <= res) || tests >= SWEPT_MAX_TESTS || len + 2 > STACK {
+                return Some(SweptConflict { s1: m1, s2: m2 });
+            }
+            // Halve the one that moves more; the half nearer the other's middle first
+            // is not known, so the second half is examined first (pushed last).
+            if e1 >= e2 {
+                stack[len] = (lo1, m1, lo2, hi2);
+                stack[len + 1] = (m1, hi1, lo2, hi2);
+            } else {
+                stack[len] = (lo1, hi1, lo2, m2);
+                stack[len + 1] = (lo1, hi1, m2, hi2);
+            }
+            len += 2;
+        }
+        None
+    }
+
+    /// The axis-aligned bounds of every body of robot `robot` at `q` in the cell frame
+    /// (metres: minimum and maximum corner); `None` for an unknown robot or non-finite
+    /// joints.
+    pub fn robot_bounds(&self, robot: usize, q: &Joints) -> Option<([f64; 3], [f64; 3])> {
+        let e = self.robots.get(robot)?;
+        if !q.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let frame = super::bounds::Frame::from_pose(&e.base);
+        Some(with_scratch(|s| {
+            let p = &mut s[0];
+            p.place(e, q);
+            let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+            for (c, h) in p.body_center.iter().zip(&p.body_half) {
+                let b = super::bounds::Obb { center: *c, axes: glam::Mat3::IDENTITY, half: *h }.transformed(&frame);
+                let half = b.aabb_half();
+                for k in 0..3 {
+                    lo[k] = lo[k].min(f64::from(b.center[k] - half[k]));
+                    hi[k] = hi[k].max(f64::from(b.center[k] + half[k]));
+                }
+            }
+            (lo, hi)
+        }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::joints_from_deg;
+    use crate::solve::testing::facing_pair;
+    use rand::{RngExt, SeedableRng};
+
+    /// Dense check: every pair of samples (no point moving more than `step` between
+    /// samples) at the plain margin.
+    fn dense_conflict(w: &World, a0: &Joints, a1: &Joints, b0: &Joints, b1: &Joints, step: f64) -> bool {
+        let n1 = (w.displacement_bound(0, a0, a1) / step).ceil().max(1.0) as usize;
+        let n2 = (w.displacement_bound(1, b0, b1) / step).ceil().max(1.0) as usize;
+        (0..=n1).any(|i| {
+            let qa = lerp(a0, a1, i as f64 / n1 as f64);
+            (0..=n2).any(|k| !w.robot_robot_valid(0, &qa, 1, &lerp(b0, b1, k as f64 / n2 as f64)))
+        })
+    }
+
+    #[test]
+    fn swept_agrees_with_dense_sampling() {
+        let cell = facing_pair(3600.0);
+        let w = World::new(&cell).unwrap();
+        let m = w.safety_margin();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(14);
+        let (mut conflicts, mut clear) = (0, 0);
+        let rand_q = |rng: &mut rand::rngs::StdRng| -> Joints { joints_from_deg(std::array::from_fn(|j| if j < 3 { rng.random_range(-40.0..40.0) } else { rng.random_range(-90.0..90.0) })) };
+        for _ in 0..60 {
+            let (a0, a1, b0) = (rand_q(&mut rng), rand_q(&mut rng), rand_q(&mut rng));
+            // Every third pair: robot 2 stands still (the point–segment case).
+            let b1 = if rng.random_range(0..3) == 0 { b0 } else { rand_q(&mut rng) };
+            let swept = w.segments_conflict(0, &a0, &a1, 1, &b0, &b1, m);
+            let dense = dense_conflict(&w, &a0, &a1, &b0, &b1, 0.01);
+            if dense {
+                assert!(swept.is_some(), "dense sampling finds a conflict the swept query misses: {a0:?}→{a1:?} / {b0:?}→{b1:?}");
+                conflicts += 1;
+            } else if swept.is_none() {
+                clear += 1;
+            }
+            if let Some(c) = swept {
+                // The reported place is within the resolution of the margin.
+                let (qa, qb) = (lerp(&a0, &a1, c.s1), lerp(&b0, &b1, c.s2));
+                assert!(!w.robot_robot_clear(0, &qa, 1, &qb, m + SWEPT_RESOLUTION), "reported conflict is not near: {c:?}");
+            }
+        }
+        assert!(conflicts >= 5 && clear >= 5, "the sample should hold both answers: {conflicts} conflicts, {clear} clear");
+    }
+
+    #[test]
+    fn standing_robots_and_malformed_queries() {
+        let cell = facing_pair(4500.0);
+        let w = World::new(&cell).unwrap();
+        let zero = [0.0; 6];
+        let turned = joints_from_deg([60.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let m = w.safety_margin();
+        assert!(w.segments_conflict(0, &zero, &zero, 1, &zero, &zero, m).is_some());
+        assert!(w.segments_conflict(0, &turned, &turned, 1, &zero, &zero, m).is_none());
+        // Swinging from turned through zero meets the other tool.
+        let back = joints_from_deg([-60.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert!(w.segments_conflict(0, &turned, &back, 1, &zero, &zero, m).is_some());
+        assert!(w.segments_conflict(0, &zero, &zero, 0, &zero, &zero, m).is_some(), "a robot with itself");
+        assert!(w.segments_conflict(0, &[f64::NAN; 6], &zero, 1, &zero, &zero, m).is_some());
+        let (lo, hi) = w.robot_bounds(1, &zero).unwrap();
+        assert!(lo[0] > 1.5 && hi[0] > 4.4, "R2 stands at x = 4.5 m facing -x: {lo:?} {hi:?}");
+    }
+}

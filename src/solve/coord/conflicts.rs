@@ -1,0 +1,84 @@
+//! Conflict analysis of two robots' paths: which stretches can come within the margin
+//! at some relative timing.
+//!
+//! A path of `n + 1` points has `2n + 1` *elements*: element `2p` is the robot standing
+//! at point `p`, element `2i − 1` the robot on segment `i` (point `i − 1` → point `i`).
+//! A conflict is a pair of elements, one per robot, that
+//! [`World::segments_conflict`] cannot prove clear. Segment pairs are tested first (in
+//! parallel); a standing point is tested only against the elements whose segments
+//! conflict with a segment through that point (a point is part of both its segments, so
+//! anything else is already proven clear).
+
+use crate::collide::World;
+use crate::geom::Joints;
+use rayon::prelude::*;
+
+/// One robot's path as the analysis sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct PathView<'a> {
+    /// The robot's index in the world.
+    pub robot: usize,
+    /// The joint vectors of the path points.
+    pub points: &'a [Joints],
+}
+
+impl PathView<'_> {
+    /// Number of elements (`2n + 1` for `n + 1` points; 0 for an empty path).
+    pub fn elements(&self) -> usize {
+        (2 * self.points.len()).saturating_sub(1)
+    }
+
+    /// The joint segment of element `e` (a point is the segment `q → q`).
+    pub fn span(&self, e: usize) -> (&Joints, &Joints) {
+        if e % 2 == 0 {
+            (&self.points[e / 2], &self.points[e / 2])
+        } else {
+            (&self.points[e / 2], &self.points[e / 2 + 1])
+        }
+    }
+
+    /// The segments (element indices) an element lies on: itself for a segment, the
+    /// one or two segments through a point (none for a one-point path).
+    fn covering(&self, e: usize) -> impl Iterator<Item = usize> + '_ {
+        let n = self.elements();
+        let (lo, hi) = if e % 2 == 1 { (e, e) } else { (e.saturating_sub(1), (e + 1).min(n.saturating_sub(1))) };
+        (lo..=hi).filter(move |&x| x % 2 == 1 && x < n)
+    }
+}
+
+/// Every conflicting pair `(element of a, element of b)` of two robots' paths, sorted,
+/// at `margin` (metres).
+pub fn conflicts(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64) -> Vec<(usize, usize)> {
+    let (na, nb) = (a.elements(), b.elements());
+    let test = |x: usize, y: usize| {
+        let (a0, a1) = a.span(x);
+        let (b0, b1) = b.span(y);
+        world.segments_conflict(a.robot, a0, a1, b.robot, b0, b1, margin).is_some()
+    };
+    // Segment × segment.
+    let seg_pairs: Vec<(usize, usize)> = (0..na).filter(|x| x % 2 == 1).flat_map(|x| (0..nb).filter(|y| y % 2 == 1).map(move |y| (x, y))).collect();
+    let seg_hits: Vec<(usize, usize)> = seg_pairs.into_par_iter().filter(|&(x, y)| test(x, y)).collect();
+    let mut seg_conflict = vec![false; na * nb];
+    for &(x, y) in &seg_hits {
+        seg_conflict[x * nb + y] = true;
+    }
+    // Pairs with a standing point: tested when a segment pair around them conflicts (or
+    // when a robot has no segment at all).
+    let candidate = |x: usize, y: usize| {
+        let (mut cx, mut any) = (a.covering(x).peekable(), false);
+        if cx.peek().is_none() || b.covering(y).next().is_none() {
+            return true;
+        }
+        for s in cx {
+            for t in b.covering(y) {
+                any |= seg_conflict[s * nb + t];
+            }
+        }
+        any
+    };
+    let point_pairs: Vec<(usize, usize)> = (0..na).flat_map(|x| (0..nb).map(move |y| (x, y))).filter(|&(x, y)| (x % 2 == 0 || y % 2 == 0) && candidate(x, y)).collect();
+    let mut out: Vec<(usize, usize)> = point_pairs.into_par_iter().filter(|&(x, y)| test(x, y)).collect();
+    out.extend(seg_hits);
+    out.sort_unstable();
+    out
+}
