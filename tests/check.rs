@@ -422,3 +422,21 @@ fn path_shape_errors() {
     assert!(rep.errors.iter().any(|e| e.contains(&format!("robot {}: missing from the solution", removed["name"].as_str().unwrap()))), "{:?}", rep.errors);
 }
 
+
+/// The README's p4 solution (planned robot by robot, no zones) has robots overlapping
+/// on the shared clock: the robot–robot check must fail it, naming both robots. Its
+/// times are from the paper's metric, so the cell is checked with that metric.
+#[test]
+fn the_readme_p4_solution_fails_robot_robot() {
+    let mut cell = takt::cell::demo::load("p4").unwrap();
+    cell.settings.metric = takt::motion::Metric::MaxJointTime;
+    let sol = Solution::load(Path::new("assets/readme/p4.solution.json")).unwrap();
+    let report = takt::check::check(&cell, &sol);
+    assert!(!report.is_valid());
+    let interfere: Vec<&String> = report.errors.iter().filter(|e| e.contains(" interfere ")).collect();
+    assert!(!interfere.is_empty(), "{:#?}", report.errors);
+    assert!(interfere.iter().all(|e| e.starts_with("robots R") && e.contains("nominal")), "{interfere:#?}");
+    // Only robot–robot errors: the file is otherwise valid under its metric.
+    let other: Vec<&String> = report.errors.iter().filter(|e| !e.starts_with("robots R")).collect();
+    assert!(other.is_empty(), "{other:#?}");
+}

@@ -12,8 +12,12 @@ fn takt(args: &[&str], cache: &Path) -> Output {
 }
 
 fn solve_and_check(cell: &str, dir: &Path, cache: &Path, name: &str) -> Solution {
+    solve_and_check_with(cell, dir, cache, name, "aware")
+}
+
+fn solve_and_check_with(cell: &str, dir: &Path, cache: &Path, name: &str, coordination: &str) -> Solution {
     let sol = dir.join(name);
-    let out = takt(&["solve", cell, "--seconds", "3", "--threads", "2", "--out", sol.to_str().unwrap()], cache);
+    let out = takt(&["solve", cell, "--seconds", "3", "--threads", "2", "--coordination", coordination, "--out", sol.to_str().unwrap()], cache);
     assert!(out.status.success(), "{cell}: {}", String::from_utf8_lossy(&out.stderr));
     let check = takt(&["check", cell, sol.to_str().unwrap(), "--json"], cache);
     let v: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
@@ -37,6 +41,19 @@ fn solutions_pass_check_and_roadmaps_are_reused() {
     assert_eq!(first.solver.roadmaps_from_cache, Some(0), "a fresh cache builds every roadmap");
     let second = solve_and_check("assets/cells/p1.cell.json", dir.path(), &cache, "p1b.json");
     assert_eq!(second.solver.roadmaps_from_cache, Some(3), "the unchanged cell reuses its three roadmaps");
+}
+
+#[test]
+fn post_coordination_of_two_robots_passes_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let s = solve_and_check_with("tests/fixtures/cells/two_robots.cell.json", dir.path(), &cache, "post.json", "post");
+    // Every zone acquired is one of the interlocks.
+    let zones: Vec<&str> = s.interlocks.iter().map(|z| z.zone.as_str()).collect();
+    assert!(s.robots.iter().flat_map(|r| &r.path).flat_map(|p| &p.acquire).all(|z| zones.contains(&z.as_str())));
+    let out = takt(&["solve", "tests/fixtures/cells/two_robots.cell.json", "--seconds", "1", "--coordination", "sideways"], &cache);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--coordination"));
 }
 
 #[test]

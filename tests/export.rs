@@ -192,7 +192,7 @@ fn fanuc_to_urdf(d: [f64; 6]) -> Joints {
 }
 
 fn ls_options(positions: LsPositions) -> ExportOptions {
-    ExportOptions { call: Some("SPOT".into()), fanuc: LsOptions { positions, uframe: 0, utool: 1, created_unix: 1_700_000_000 } }
+    ExportOptions { call: Some("SPOT".into()), fanuc: LsOptions { positions, uframe: 0, utool: 1, created_unix: 1_700_000_000 }, ..Default::default() }
 }
 
 #[test]
@@ -484,4 +484,138 @@ fn a_bad_call_hook_is_refused() {
     let opts = ExportOptions { call: Some("SPOT ; ABORT".into()), ..Default::default() };
     let e = export(&cell, &sol, Format::FanucLs, &opts).unwrap_err();
     assert!(matches!(e, ExportError::BadOption { .. }) && e.to_string().contains("--call"), "{e}");
+}
+
+/// The solution with interlocks: Z1 shared by all three robots, Z2 by F1 and K1; every
+/// robot acquires its zones at path[1] (a via point) and releases Z1 at path[3], Z2 at
+/// path[4].
+fn with_zones(sol: &Solution) -> Solution {
+    let mut s = sol.clone();
+    s.interlocks = vec![
+        takt::solution::Interlock { zone: "Z1".into(), robots: vec!["F1".into(), "A1".into(), "K1".into()] },
+        takt::solution::Interlock { zone: "Z2".into(), robots: vec!["F1".into(), "K1".into()] },
+    ];
+    for rp in &mut s.robots {
+        let both = rp.name != "A1";
+        rp.path[1].acquire = if both { vec!["Z1".into(), "Z2".into()] } else { vec!["Z1".into()] };
+        rp.path[3].release = vec!["Z1".into()];
+        if both {
+            rp.path[4].release = vec!["Z2".into()];
+        }
+    }
+    s
+}
+
+/// The handshakes of a program as (index of the preceding move, event) with events
+/// `on N`, `wait N`, `off N`, read with `event` from each line; `is_move` marks the
+/// motion lines.
+fn handshake_events(text: &str, is_move: impl Fn(&str) -> bool, event: impl Fn(&str) -> Option<String>) -> Vec<(usize, String)> {
+    let mut moves = 0usize;
+    let mut out = Vec::new();
+    for line in text.lines() {
+        if is_move(line) {
+            moves += 1;
+        } else if let Some(e) = event(line) {
+            out.push((moves - 1, e));
+        }
+    }
+    out
+}
+
+fn number_in(line: &str, open: char, close: char) -> u32 {
+    let a = line.find(open).unwrap() + 1;
+    let b = a + line[a..].find(close).unwrap();
+    line[a..b].trim().parse().unwrap()
+}
+
+#[test]
+fn programs_carry_the_interlock_handshakes() {
+    let cell = mixed_cell();
+    let sol = with_zones(&with_vias(&cell, &solved(&cell), 2));
+    let opts = ExportOptions { io_base: 10, ..Default::default() };
+    // What every program must say: at path[1] request and wait (Z1 = 10, Z2 = 11), at
+    // path[3] and path[4] switch the requests off.
+    let expected = |robot: &str| -> Vec<(usize, String)> {
+        if robot == "A1" {
+            vec![(1, "on 10".into()), (1, "wait 10".into()), (3, "off 10".into())]
+        } else {
+            vec![(1, "on 10".into()), (1, "on 11".into()), (1, "wait 10".into()), (1, "wait 11".into()), (3, "off 10".into()), (4, "off 11".into())]
+        }
+    };
+    let ls = export(&cell, &only(&sol, "F1"), Format::FanucLs, &opts).unwrap();
+    let text = file(&ls, "F1.ls");
+    let events = handshake_events(
+        text,
+        |l| l.contains(":J P["),
+        |l| {
+            let l = l.trim();
+            if l.contains("WAIT DI[") && l.contains("]=ON") {
+                Some(format!("wait {}", number_in(l, '[', ']')))
+            } else if l.contains("DO[") && l.contains("]=ON") {
+                Some(format!("on {}", number_in(l, '[', ']')))
+            } else if l.contains("DO[") && l.contains("]=OFF") {
+                Some(format!("off {}", number_in(l, '[', ']')))
+            } else {
+                None
+            }
+        },
+    );
+    assert_eq!(events, expected("F1"), "{text}");
+    assert!(text.contains("! acquire zone Z1 Z2") && text.contains("! release zone Z1"), "{text}");
+    let ls = read_ls(text);
+    assert!(moves(&ls)[1].1, "the via point with a handshake is FINE");
+
+    let krl = export(&cell, &only(&sol, "K1"), Format::KukaKrl, &opts).unwrap();
+    let src = file(&krl, "K1.src");
+    let events = handshake_events(
+        src,
+        |l| l.trim().starts_with("PTP "),
+        |l| {
+            let l = l.trim();
+            if l.starts_with("WAIT FOR $IN[") {
+                Some(format!("wait {}", number_in(l, '[', ']')))
+            } else if l.starts_with("$OUT[") && l.contains("=TRUE") {
+                Some(format!("on {}", number_in(l, '[', ']')))
+            } else if l.starts_with("$OUT[") && l.contains("=FALSE") {
+                Some(format!("off {}", number_in(l, '[', ']')))
+            } else {
+                None
+            }
+        },
+    );
+    assert_eq!(events, expected("K1"), "{src}");
+    let second_ptp = src.lines().filter(|l| l.trim().starts_with("PTP ")).nth(1).unwrap();
+    assert!(!second_ptp.contains("C_PTP") && src.contains("acquire zone Z2"), "{second_ptp}");
+
+    let rapid = export(&cell, &only(&sol, "A1"), Format::AbbRapid, &opts).unwrap();
+    let m = file(&rapid, "A1.mod");
+    let zone_no = |l: &str| l.split(|c: char| !c.is_ascii_digit()).find(|s| !s.is_empty()).unwrap().parse::<u32>().unwrap();
+    let events = handshake_events(
+        m,
+        |l| l.trim().starts_with("MoveAbsJ "),
+        |l| {
+            let l = l.trim();
+            if let Some(rest) = l.strip_prefix("WaitDI diZone") {
+                Some(format!("wait {}", zone_no(rest)))
+            } else if let Some(rest) = l.strip_prefix("SetDO doZone") {
+                let n = zone_no(rest);
+                Some(if rest.contains(", 1;") { format!("on {n}") } else { format!("off {n}") })
+            } else {
+                None
+            }
+        },
+    );
+    assert_eq!(events, expected("A1"), "{m}");
+
+    // interlocks.csv for the cell controller: one row per zone and robot.
+    let all = export(&cell, &sol, Format::Csv, &opts).unwrap();
+    let csv = file(&all, "interlocks.csv");
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(csv.lines().next().unwrap(), "zone,robot,request_output,grant_input,acquire_points,release_points");
+    assert_eq!(rows.len(), 5);
+    assert_eq!(rows[0], ["Z1", "F1", "10", "10", "1", "3"]);
+    assert_eq!(rows[4], ["Z2", "K1", "11", "11", "1", "4"]);
+    // Without zones: no interlocks.csv.
+    let plain = export(&cell, &only(&with_vias(&cell, &solved(&cell), 2), "A1"), Format::AbbRapid, &opts).unwrap();
+    assert!(plain.iter().all(|f| f.file_name != "interlocks.csv"));
 }

@@ -34,6 +34,10 @@ pub struct ExportArgs {
     /// FANUC tool frame number (UTOOL_NUM); it must hold the cell's tool.
     #[arg(long, default_value_t = 1)]
     pub utool: u8,
+    /// I/O number of the first interlock zone (request output and grant input); zone k
+    /// of the solution uses io-base + k − 1.
+    #[arg(long, default_value_t = 1)]
+    pub io_base: u32,
 }
 
 /// Runs `takt export`.
@@ -46,7 +50,7 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
         SolutionError::Write { .. } => CliError::failed(e.to_string()),
         _ => CliError::bad_input(e.to_string()),
     })?;
-    let opts = ExportOptions { call: a.call.clone(), fanuc: LsOptions { positions, uframe: a.uframe, utool: a.utool, ..LsOptions::default() } };
+    let opts = ExportOptions { call: a.call.clone(), fanuc: LsOptions { positions, uframe: a.uframe, utool: a.utool, ..LsOptions::default() }, io_base: a.io_base };
     let where_ = format!("{} with {}", a.solution.display(), a.cell.display());
     let files = export(&cell, &sol, format, &opts).map_err(|e| export_error(&where_, e))?;
     let written = write_files(&a.out, &files).map_err(|e| export_error(&where_, e))?;

@@ -20,6 +20,11 @@
 //!   via points and `fine` at home and targets, with `tool0` (the joint move does not
 //!   depend on the tool). The call hook (`NAME;`) follows each target.
 //! - Targets are `jt1`, `jt2`, … in path order.
+//! - Interlocks ([`super::interlocks`]): after the move to a point, `SetDO doZoneN, 0`
+//!   for each zone released there, the call hook, then `SetDO doZoneN, 1` and
+//!   `WaitDI diZoneN, 1` for the zones acquired there (remarks name the zones; the
+//!   signals `doZoneN` / `diZoneN` are mapped in the I/O configuration); such a via
+//!   point is `fine`.
 
 use super::controller::Controller;
 use super::{fixed, ExportOptions, ProgramFile, RobotJob};
@@ -40,14 +45,36 @@ pub fn write(job: &RobotJob<'_>, controller: &Controller, opts: &ExportOptions) 
         let _ = writeln!(s, "  CONST jointtarget jt{} := [[{}],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];", i + 1, j.join(","));
         let (zone, what) = match &p.kind {
             PointKind::Home => ("fine", "home".to_string()),
+            PointKind::Via if job.has_handshake(i) => ("fine", "via (interlock)".to_string()),
             PointKind::Via => ("z50", "via".to_string()),
-            PointKind::Target(id) => ("fine", id.chars().map(|c| if (' '..='~').contains(&c) { c } else { '_' }).collect()),
+            PointKind::Target(id) => ("fine", ascii(id)),
         };
         let _ = writeln!(moves, "    MoveAbsJ jt{}\\NoEOffs, vmax, {zone}, tool0; ! {what}", i + 1);
+        let (release, acquire) = job.handshakes(i, opts);
+        for (z, n) in &release {
+            let _ = writeln!(moves, "    SetDO {}, 0; ! release zone {}", signal_name("doZone", *n), ascii(z));
+        }
         if let (PointKind::Target(_), Some(call)) = (&p.kind, &opts.call) {
             let _ = writeln!(moves, "    {call};");
+        }
+        for (z, n) in &acquire {
+            let _ = writeln!(moves, "    SetDO {}, 1; ! acquire zone {}", signal_name("doZone", *n), ascii(z));
+        }
+        for (z, n) in &acquire {
+            let _ = writeln!(moves, "    WaitDI {}, 1; ! grant of zone {}", signal_name("diZone", *n), ascii(z));
         }
     }
     let _ = write!(s, "  PROC main()\n{moves}  ENDPROC\nENDMODULE\n");
     ProgramFile { file_name: format!("{}.mod", job.program), robot: job.robot.name.clone(), text: s }
+}
+
+/// Printable ASCII for a comment.
+fn ascii(s: &str) -> String {
+    s.chars().map(|c| if (' '..='~').contains(&c) { c } else { '_' }).collect()
+}
+
+/// The RAPID signal of zone I/O number `n`: `doZone1`, `diZone1`, … (to be mapped to
+/// the cell controller's signals in the robot's I/O configuration).
+fn signal_name(prefix: &str, n: u32) -> String {
+    format!("{prefix}{n}")
 }

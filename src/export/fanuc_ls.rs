@@ -38,6 +38,10 @@
 //! - `LINE_COUNT` is the number of `/MN` lines. A program needing more than
 //!   [`MAX_LINES`] lines is split into parts `NAME_1`, `NAME_2`, … (each at most
 //!   `MAX_LINES` lines, its own positions from `P[1]`), and `NAME` calls them in order.
+//! - Interlocks ([`super::interlocks`]): after the move to a point, `DO[n]=OFF` for each
+//!   zone released there, the call hook, then `DO[n]=ON` and `WAIT DI[n]=ON` for the zones
+//!   acquired there, each group after a remark naming the zones; such a via point is
+//!   `FINE`.
 //! - Remarks keep 32 characters of printable ASCII (`;` and `"` become `_`).
 
 use super::controller::Controller;
@@ -119,7 +123,7 @@ enum Line {
 /// The program (or programs, when split) of one robot.
 pub fn write(job: &RobotJob<'_>, controller: &Controller, opts: &ExportOptions) -> Vec<ProgramFile> {
     let points = &job.path.path;
-    let blocks: Vec<Vec<Line>> = points.iter().enumerate().map(|(i, p)| point_lines(i, p, opts.call.as_deref())).collect();
+    let blocks: Vec<Vec<Line>> = points.iter().enumerate().map(|(i, p)| point_lines(i, p, job, opts)).collect();
     let parts = split(&blocks, MAX_LINES - header_lines(&opts.fanuc).len());
     let file = |name: &str, text: String| ProgramFile { file_name: format!("{name}.ls"), robot: job.robot.name.clone(), text };
     let part = |name: &str, range: std::ops::Range<usize>| {
@@ -147,18 +151,28 @@ fn header_lines(opts: &LsOptions) -> Vec<Line> {
 }
 
 /// The `/MN` lines of path point `i`.
-fn point_lines(i: usize, p: &PathPoint, call: Option<&str>) -> Vec<Line> {
-    match &p.kind {
+fn point_lines(i: usize, p: &PathPoint, job: &RobotJob<'_>, opts: &ExportOptions) -> Vec<Line> {
+    let (release, acquire) = job.handshakes(i, opts);
+    let stop = job.has_handshake(i);
+    let mut v = match &p.kind {
         PointKind::Home => vec![Line::Remark("home".into()), Line::Move { point: i, fine: true }],
-        PointKind::Via => vec![Line::Move { point: i, fine: false }],
-        PointKind::Target(id) => {
-            let mut v = vec![Line::Remark(id.clone()), Line::Move { point: i, fine: true }];
-            if let Some(c) = call {
-                v.push(Line::Call(c.to_ascii_uppercase()));
-            }
-            v
-        }
+        PointKind::Via => vec![Line::Move { point: i, fine: stop }],
+        PointKind::Target(id) => vec![Line::Remark(id.clone()), Line::Move { point: i, fine: true }],
+    };
+    for (zone, n) in &release {
+        v.push(Line::Remark(format!("release zone {zone}")));
+        v.push(Line::Instruction(format!("DO[{n}]=OFF")));
     }
+    if let (PointKind::Target(_), Some(c)) = (&p.kind, opts.call.as_deref()) {
+        v.push(Line::Call(c.to_ascii_uppercase()));
+    }
+    if !acquire.is_empty() {
+        let names: Vec<&str> = acquire.iter().map(|(z, _)| z.as_str()).collect();
+        v.push(Line::Remark(format!("acquire zone {}", names.join(" "))));
+        v.extend(acquire.iter().map(|(_, n)| Line::Instruction(format!("DO[{n}]=ON"))));
+        v.extend(acquire.iter().map(|(_, n)| Line::Instruction(format!("WAIT DI[{n}]=ON"))));
+    }
+    v
 }
 
 /// Consecutive ranges of points whose lines fit `room` lines each (a point's lines

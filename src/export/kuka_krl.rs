@@ -24,6 +24,10 @@
 //!   call hook (`NAME( )`) after each target. `BAS(#INITMOV, 0)` sets the default speeds and
 //!   accelerations (100 % axis speed) as KUKA's templates do.
 //! - Points are `XP1`, `XP2`, … in path order.
+//! - Interlocks ([`super::interlocks`]): after the `PTP` to a point, `$OUT[n]=FALSE` for
+//!   each zone released there, the call hook, then `$OUT[n]=TRUE` and
+//!   `WAIT FOR $IN[n]` for the zones acquired there (comments name the zones); such a via
+//!   point is exact (no `C_PTP`).
 
 use super::controller::Controller;
 use super::{fixed, ExportOptions, ProgramFile, RobotJob};
@@ -48,11 +52,22 @@ pub fn write(job: &RobotJob<'_>, controller: &Controller, opts: &ExportOptions) 
         let _ = writeln!(dat, "  DECL E6AXIS {point}={{A1 {},A2 {},A3 {},A4 {},A5 {},A6 {},E1 0.0,E2 0.0,E3 0.0,E4 0.0,E5 0.0,E6 0.0}}", j[0], j[1], j[2], j[3], j[4], j[5]);
         let _ = match &p.kind {
             PointKind::Home => writeln!(src, "  PTP {point} ; home"),
+            PointKind::Via if job.has_handshake(i) => writeln!(src, "  PTP {point} ; via (interlock)"),
             PointKind::Via => writeln!(src, "  PTP {point} C_PTP ; via"),
             PointKind::Target(id) => writeln!(src, "  PTP {point} ; {}", comment(id)),
         };
+        let (release, acquire) = job.handshakes(i, opts);
+        for (zone, n) in &release {
+            let _ = writeln!(src, "  $OUT[{n}]=FALSE ; release zone {}", comment(zone));
+        }
         if let (PointKind::Target(_), Some(call)) = (&p.kind, &opts.call) {
             let _ = writeln!(src, "  {call}( )");
+        }
+        for (zone, n) in &acquire {
+            let _ = writeln!(src, "  $OUT[{n}]=TRUE ; acquire zone {}", comment(zone));
+        }
+        for (zone, n) in &acquire {
+            let _ = writeln!(src, "  WAIT FOR $IN[{n}] ; grant of zone {}", comment(zone));
         }
     }
     src.push_str("END\n");

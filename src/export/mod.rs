@@ -10,6 +10,9 @@
 //!   points and `fine` at targets and home;
 //! - [`csv`]: one row per path point, for every robot model.
 //!
+//! A solution with interlock zones adds the I/O handshakes to every program and the
+//! file `interlocks.csv` for the cell controller ([`interlocks`]).
+//!
 //! Entry points: [`export`] builds every file in memory (nothing is written when the
 //! solution does not fit the cell or a robot has no mapping for the format);
 //! [`write_files`] puts them into a folder all at once (temporary files renamed into
@@ -30,6 +33,7 @@ pub mod csv;
 pub mod fanuc_config;
 pub mod fanuc_ls;
 mod files;
+pub mod interlocks;
 pub mod kuka_krl;
 mod names;
 
@@ -99,12 +103,15 @@ pub struct ExportOptions {
     pub call: Option<String>,
     /// FANUC settings.
     pub fanuc: fanuc_ls::LsOptions,
+    /// The I/O number of the first interlock zone ([`interlocks`]).
+    pub io_base: u32,
 }
 
 impl Default for ExportOptions {
-    /// No call hook; FANUC joint records, user frame 0, tool frame 1, dated now.
+    /// No call hook; FANUC joint records, user frame 0, tool frame 1, dated now; zone
+    /// I/O from 1.
     fn default() -> Self {
-        Self { call: None, fanuc: fanuc_ls::LsOptions::default() }
+        Self { call: None, fanuc: fanuc_ls::LsOptions::default(), io_base: interlocks::DEFAULT_IO_BASE }
     }
 }
 
@@ -192,9 +199,22 @@ pub struct RobotJob<'a> {
     pub path: &'a RobotPath,
     /// The program (and file) name, already valid for the format.
     pub program: &'a str,
+    /// The solution's interlock zones (their order gives the I/O numbers).
+    pub zones: &'a [crate::solution::Interlock],
 }
 
 impl RobotJob<'_> {
+    /// The handshakes at path point `i`: `(zone, I/O number)` released, then acquired
+    /// ([`interlocks`]).
+    pub fn handshakes(&self, i: usize, opts: &ExportOptions) -> (Vec<(String, u32)>, Vec<(String, u32)>) {
+        self.path.path.get(i).map_or_else(Default::default, |p| interlocks::handshakes(self.zones, p, opts.io_base))
+    }
+
+    /// True when path point `i` has a handshake (it must be an exact stop).
+    pub fn has_handshake(&self, i: usize) -> bool {
+        self.path.path.get(i).is_some_and(|p| !p.acquire.is_empty() || !p.release.is_empty())
+    }
+
     /// Header comment lines (no comment marker): what the program is and where it came from.
     pub fn header(&self) -> Vec<String> {
         let targets = self.path.targets.len();
@@ -224,7 +244,7 @@ pub fn export(cell: &Cell, sol: &Solution, format: Format, opts: &ExportOptions)
     let programs = names::program_names(robots.iter().map(|(r, _)| r.name.as_str()), format)?;
     let mut files: Vec<ProgramFile> = Vec::new();
     for (((robot, path), controller), program) in robots.iter().zip(&controllers).zip(&programs) {
-        let job = RobotJob { cell_name: &cell.name, robot, path, program };
+        let job = RobotJob { cell_name: &cell.name, robot, path, program, zones: &sol.interlocks };
         let written = match (format, controller) {
             (Format::Csv, _) => vec![csv::write(&job)],
             (Format::FanucLs, Some(c)) => fanuc_ls::write(&job, c, opts),
@@ -241,6 +261,7 @@ pub fn export(cell: &Cell, sol: &Solution, format: Format, opts: &ExportOptions)
             files.push(f);
         }
     }
+    files.extend(interlocks::csv(sol, opts.io_base));
     Ok(files)
 }
 
