@@ -18,9 +18,12 @@
 //!    segment leaving `p`, those plus the ones acquired at `p`. Every pair of elements of
 //!    two robots that hold no common zone is checked over its whole motion: both are
 //!    sampled so that no robot point moves more than [`SAMPLE_STEP`] (5 mm) between
-//!    samples (a point is one sample), and every pair of samples whose bounding boxes
-//!    come within the margin is tested with [`World::robot_robot_valid`] (the cell's safety
-//!    margin). Each interfering robot pair is reported with the path points and the
+//!    samples (a point is one sample), and every pair of samples is tested with
+//!    [`World::robot_robot_valid`] (the cell's safety margin) unless a bound proves it
+//!    clear: samples are taken in blocks of 16; two blocks whose middle configurations
+//!    keep the margin plus half of each block's displacement bound
+//!    ([`World::displacement_bound`], [`World::robot_robot_clear`]) are clear pair by
+//!    pair, and so are two whole elements. The verdict is that of testing every pair. Each interfering robot pair is reported with the path points and the
 //!    nominal times of its first few element pairs, and how many more there are.
 
 use crate::cell::Cell;
@@ -48,10 +51,37 @@ struct Robot<'a> {
     held: Vec<Vec<&'a str>>,
     /// Per element: nominal start and end time.
     times: Vec<(f64, f64)>,
-    /// Per element: samples (configuration, bounds).
-    samples: Vec<Vec<(Joints, [f64; 3], [f64; 3])>>,
-    /// Per element: bounds of all its samples.
-    hull: Vec<([f64; 3], [f64; 3])>,
+    /// Per element: its ends, its number of steps `n` (samples `i/n`, `i = 0..=n`) and
+    /// the most any robot point moves along it.
+    spans: Vec<Span>,
+}
+
+/// One element's motion: `a → b` (a point: `a = b`, `n = 0`).
+#[derive(Clone, Copy)]
+struct Span {
+    a: Joints,
+    b: Joints,
+    n: usize,
+    d: f64,
+}
+
+impl Span {
+    fn at(&self, s: f64) -> Joints {
+        std::array::from_fn(|j| self.a[j] + (self.b[j] - self.a[j]) * s)
+    }
+
+    fn sample(&self, i: usize) -> Joints {
+        if self.n == 0 { self.a } else { self.at(i as f64 / self.n as f64) }
+    }
+
+    /// The samples `lo..=hi`: their middle configuration and how far a point moves
+    /// from one end to the other.
+    fn block(&self, lo: usize, hi: usize) -> (Joints, f64) {
+        if self.n == 0 {
+            return (self.a, 0.0);
+        }
+        (self.at((lo + hi) as f64 / (2 * self.n) as f64), self.d * (hi - lo) as f64 / self.n as f64)
+    }
 }
 
 fn point_label(path: &[PathPoint], i: usize) -> String {
@@ -70,8 +100,39 @@ fn element_label(path: &[PathPoint], e: usize) -> String {
     }
 }
 
-fn boxes_near(a: &([f64; 3], [f64; 3]), b: &([f64; 3], [f64; 3]), m: f64) -> bool {
-    (0..3).all(|k| a.0[k] - m <= b.1[k] && b.0[k] - m <= a.1[k])
+/// Samples per block of the two-level scan.
+const BLOCK: usize = 16;
+
+/// The first pair of samples `(i, k)` of elements `x` of `ra` and `y` of `rb` closer
+/// than `m`. Sample pairs are skipped only where a bound proves them clear: a block of
+/// samples (all within `d/2` of its middle configuration, per robot point) is clear of
+/// another when the two middles keep `m + (d₁ + d₂)/2`; first for the whole elements, then
+/// per block pair; the remaining blocks are tested sample by sample.
+fn first_hit(world: &World, ra: usize, x: &Span, rb: usize, y: &Span, m: f64) -> Option<(usize, usize)> {
+    let (qa, da) = x.block(0, x.n);
+    let (qb, db) = y.block(0, y.n);
+    if world.robot_robot_clear(ra, &qa, rb, &qb, m + 0.5 * (da + db)) {
+        return None;
+    }
+    let blocks = |n: usize| (0..=n).step_by(BLOCK).map(move |lo| (lo, (lo + BLOCK - 1).min(n)));
+    for (a0, a1) in blocks(x.n) {
+        let (qa, da) = x.block(a0, a1);
+        for (b0, b1) in blocks(y.n) {
+            let (qb, db) = y.block(b0, b1);
+            if world.robot_robot_clear(ra, &qa, rb, &qb, m + 0.5 * (da + db)) {
+                continue;
+            }
+            for i in a0..=a1 {
+                let q1 = x.sample(i);
+                for k in b0..=b1 {
+                    if !world.robot_robot_valid(ra, &q1, rb, &y.sample(k)) {
+                        return Some((i, k));
+                    }
+                }
+            }
+        }
+    }
+    None
 }
 
 /// Checks the robot–robot promise of `sol` (see the module docs); one error line per
@@ -148,38 +209,20 @@ pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<Stri
             times.push((t, t + process + point.wait));
             t += process + point.wait;
         }
-        // Samples.
-        let mut samples = Vec::with_capacity(per_element.len());
-        let mut hull = Vec::with_capacity(per_element.len());
+        // Spans.
+        let mut spans = Vec::with_capacity(per_element.len());
         for e in 0..per_element.len() {
             let (a, b) = if e % 2 == 0 { (path[e / 2].joints, path[e / 2].joints) } else { (path[e / 2].joints, path[e / 2 + 1].joints) };
             let d = world.displacement_bound(index, &a, &b);
             let n = (d / SAMPLE_STEP).ceil().max(if e % 2 == 0 { 0.0 } else { 1.0 });
             if !(n.is_finite() && n <= MAX_SAMPLES as f64) {
                 errors.push(format!("robot {}: {}: too long to check against the other robots", rp.name, element_label(path, e)));
-                samples.push(Vec::new());
-                hull.push(([0.0; 3], [0.0; 3]));
+                spans.push(Span { a, b: a, n: 0, d: f64::INFINITY });
                 continue;
             }
-            let n = n as usize;
-            let list: Vec<(Joints, [f64; 3], [f64; 3])> = (0..=n)
-                .filter_map(|i| {
-                    let s = if n == 0 { 0.0 } else { i as f64 / n as f64 };
-                    let q: Joints = std::array::from_fn(|j| a[j] + (b[j] - a[j]) * s);
-                    world.robot_bounds(index, &q).map(|(lo, hi)| (q, lo, hi))
-                })
-                .collect();
-            let mut h = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-            for (_, lo, hi) in &list {
-                for k in 0..3 {
-                    h.0[k] = h.0[k].min(lo[k]);
-                    h.1[k] = h.1[k].max(hi[k]);
-                }
-            }
-            samples.push(list);
-            hull.push(h);
+            spans.push(Span { a, b, n: n as usize, d });
         }
-        robots.push(Robot { name: &rp.name, index, path, held: per_element, times, samples, hull });
+        robots.push(Robot { name: &rp.name, index, path, held: per_element, times, spans });
     }
     check_nominal_zones(&robots, &mut errors);
     let m = world.safety_margin();
@@ -188,28 +231,16 @@ pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<Stri
             let (ra, rb) = (&robots[a], &robots[b]);
             let pairs: Vec<(usize, usize)> = (0..ra.held.len())
                 .flat_map(|x| (0..rb.held.len()).map(move |y| (x, y)))
-                .filter(|&(x, y)| !ra.held[x].iter().any(|z| rb.held[y].contains(z)) && boxes_near(&ra.hull[x], &rb.hull[y], m))
+                .filter(|&(x, y)| !ra.held[x].iter().any(|z| rb.held[y].contains(z)))
                 .collect();
             let hits: Vec<(usize, usize, usize, usize)> = pairs
                 .par_iter()
-                .filter_map(|&(x, y)| {
-                    for (i, (qa, lo_a, hi_a)) in ra.samples[x].iter().enumerate() {
-                        if !boxes_near(&(*lo_a, *hi_a), &rb.hull[y], m) {
-                            continue;
-                        }
-                        for (k, (qb, lo_b, hi_b)) in rb.samples[y].iter().enumerate() {
-                            if boxes_near(&(*lo_a, *hi_a), &(*lo_b, *hi_b), m) && !world.robot_robot_valid(ra.index, qa, rb.index, qb) {
-                                return Some((x, y, i, k));
-                            }
-                        }
-                    }
-                    None
-                })
+                .filter_map(|&(x, y)| first_hit(world, ra.index, &ra.spans[x], rb.index, &rb.spans[y], m).map(|(i, k)| (x, y, i, k)))
                 .collect();
             for &(x, y, i, k) in hits.iter().take(REPORTED_PER_PAIR) {
                 let when = |r: &Robot<'_>, e: usize, i: usize| {
                     let (t0, t1) = r.times[e];
-                    let n = r.samples[e].len().saturating_sub(1).max(1);
+                    let n = r.spans[e].n.max(1);
                     let t = if e % 2 == 1 { t0 + (t1 - t0) * i as f64 / n as f64 } else { t0 };
                     if e % 2 == 1 { format!("t ≈ {t:.3} s") } else { format!("{t0:.3}–{t1:.3} s") }
                 };

@@ -435,7 +435,8 @@ fn the_readme_p4_solution_fails_robot_robot() {
     assert!(!report.is_valid());
     let interfere: Vec<&String> = report.errors.iter().filter(|e| e.contains(" interfere ")).collect();
     assert!(!interfere.is_empty(), "{:#?}", report.errors);
-    assert!(interfere.iter().all(|e| e.starts_with("robots R") && e.contains("nominal")), "{interfere:#?}");
+    assert!(interfere.iter().all(|e| e.starts_with("robots R")), "{interfere:#?}");
+    assert!(interfere.iter().any(|e| e.contains("interfere (closer than 50 mm") && e.contains("nominal")), "{interfere:#?}");
     // Only robot–robot errors: the file is otherwise valid under its metric.
     let other: Vec<&String> = report.errors.iter().filter(|e| !e.starts_with("robots R")).collect();
     assert!(other.is_empty(), "{other:#?}");

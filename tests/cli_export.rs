@@ -43,7 +43,12 @@ fn p1_with_planned_paths_exports_to_ls_and_csv() {
     let ls_dir = dir.path().join("ls");
     let out = takt(&["export", "assets/cells/p1.cell.json", s, "--format", "fanuc-ls", "--out", ls_dir.to_str().unwrap(), "--call", "SPOT"], &cache);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert_eq!(names(&ls_dir), ["R1.ls", "R2.ls", "R3.ls"]);
+    // Zones (robot–robot coordination) add interlocks.csv for the cell controller.
+    let mut expected = vec!["R1.ls", "R2.ls", "R3.ls"];
+    if !solution.interlocks.is_empty() {
+        expected.push("interlocks.csv");
+    }
+    assert_eq!(names(&ls_dir), expected);
     let mut vias_total = 0;
     for rp in &solution.robots {
         let text = std::fs::read_to_string(ls_dir.join(format!("{}.ls", rp.name))).unwrap();
@@ -52,8 +57,10 @@ fn p1_with_planned_paths_exports_to_ls_and_csv() {
         assert_eq!(count, mn.len(), "{}: LINE_COUNT", rp.name);
         let vias = rp.path.iter().filter(|p| p.kind == PointKind::Via).count();
         vias_total += vias;
-        assert_eq!(mn.iter().filter(|l| l.contains("CNT100")).count(), vias, "{}: a CNT100 move per via point", rp.name);
-        assert_eq!(mn.iter().filter(|l| l.contains("FINE")).count(), rp.path.len() - vias, "{}: FINE at home and targets", rp.name);
+        // A via point with an interlock handshake is an exact stop.
+        let blended = rp.path.iter().filter(|p| p.kind == PointKind::Via && p.acquire.is_empty() && p.release.is_empty()).count();
+        assert_eq!(mn.iter().filter(|l| l.contains("CNT100")).count(), blended, "{}: a CNT100 move per via point without handshake", rp.name);
+        assert_eq!(mn.iter().filter(|l| l.contains("FINE")).count(), rp.path.len() - blended, "{}: FINE at home, targets and handshakes", rp.name);
         assert_eq!(text.matches("\nP[").count(), rp.path.len(), "{}: a record per point", rp.name);
         assert_eq!(mn.iter().filter(|l| l.contains("CALL SPOT")).count(), rp.targets.len());
         assert!(text.contains("DATE 23-11-14"), "SOURCE_DATE_EPOCH dates the program");

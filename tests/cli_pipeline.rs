@@ -15,6 +15,26 @@ fn solve_and_check(cell: &str, dir: &Path, cache: &Path, name: &str) -> Solution
     solve_and_check_with(cell, dir, cache, name, "aware")
 }
 
+/// A solve whose paths are clear of the obstacles, but whose robots may reach into a
+/// neighbour standing at home (no zone can separate that; robots are planned alone):
+/// then check's only errors are robot–robot ones and the file does not claim
+/// `collision_free`.
+fn solve_and_check_obstacles(cell: &str, dir: &Path, cache: &Path, name: &str) -> Solution {
+    let sol = dir.join(name);
+    let out = takt(&["solve", cell, "--seconds", "3", "--threads", "2", "--out", sol.to_str().unwrap()], cache);
+    assert!(out.status.success(), "{cell}: {}", String::from_utf8_lossy(&out.stderr));
+    let check = takt(&["check", cell, sol.to_str().unwrap(), "--json"], cache);
+    let v: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
+    let s = Solution::load(&sol).unwrap();
+    if v["valid"] != true {
+        let errors = v["errors"].as_array().unwrap();
+        assert!(errors.iter().all(|e| e.as_str().unwrap().starts_with("robots ")), "{cell}: {v}");
+        assert!(!s.collision_free, "{cell}: robots interfere, yet the file says collision_free");
+        assert!(String::from_utf8_lossy(&out.stdout).contains("unresolved"), "{cell}: the solve names the conflicts");
+    }
+    s
+}
+
 fn solve_and_check_with(cell: &str, dir: &Path, cache: &Path, name: &str, coordination: &str) -> Solution {
     let sol = dir.join(name);
     let out = takt(&["solve", cell, "--seconds", "3", "--threads", "2", "--coordination", coordination, "--out", sol.to_str().unwrap()], cache);
@@ -34,12 +54,12 @@ fn solutions_pass_check_and_roadmaps_are_reused() {
     let cache = dir.path().join("cache");
     // The fixture cell and the paper's problem 1 on a car body.
     solve_and_check("tests/fixtures/cells/two_robots.cell.json", dir.path(), &cache, "fixture.json");
-    let first = solve_and_check("assets/cells/p1.cell.json", dir.path(), &cache, "p1a.json");
+    let first = solve_and_check_obstacles("assets/cells/p1.cell.json", dir.path(), &cache, "p1a.json");
     let vias: usize = first.robots.iter().map(|r| r.path.iter().filter(|p| p.kind == PointKind::Via).count()).sum();
     assert!(vias > 0, "the body lies between consecutive welds: via points expected");
     assert!(first.solver.planned_segments.unwrap() > 0);
     assert_eq!(first.solver.roadmaps_from_cache, Some(0), "a fresh cache builds every roadmap");
-    let second = solve_and_check("assets/cells/p1.cell.json", dir.path(), &cache, "p1b.json");
+    let second = solve_and_check_obstacles("assets/cells/p1.cell.json", dir.path(), &cache, "p1b.json");
     assert_eq!(second.solver.roadmaps_from_cache, Some(3), "the unchanged cell reuses its three roadmaps");
 }
 

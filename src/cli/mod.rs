@@ -3,6 +3,7 @@
 //! to an exit code (0 success, 1 the work failed, 2 bad input or usage).
 
 mod bench;
+mod bench_coord;
 mod bench_motion;
 mod bench_paper;
 mod bench_tsp;
@@ -275,6 +276,8 @@ pub enum BenchCommand {
     },
     /// The paper's comparison: min-sum, min-max, EQ, MM, MS weightings on p1-p4 with both solvers (Markdown table, PNG chart).
     Paper(bench_paper::PaperArgs),
+    /// Robot–robot coordination off / post / aware on one plan per cell: cycle, waits, zones, check (Markdown table).
+    Coordination(bench_coord::CoordArgs),
     /// A solution's segment and cycle times against an independent time-optimal
     /// parameterisation of the same path (phase-plane integration).
     Motion {
@@ -328,6 +331,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             BenchCommand::Prm { cell, robot, nodes, seed } => bench::prm(&cell, &robot, nodes, seed),
             BenchCommand::Mtsp { file, salesmen, objective, run } => bench_tsp::mtsp(&file, salesmen, &objective, run.seconds, run.seed, run.threads, run.iterations),
             BenchCommand::Paper(args) => bench_paper::run(&args),
+            BenchCommand::Coordination(args) => bench_coord::run(&args),
             BenchCommand::Motion { cell, solution, metric, grid } => bench_motion::run(&cell, &solution, metric.as_deref(), grid),
             BenchCommand::Gtsp { file, run } => bench_tsp::gtsp(&file, run.seconds, run.seed, run.threads, run.iterations),
         },

@@ -105,10 +105,21 @@ fn finish(a: &SolveArgs, solution: &crate::solution::Solution, header: &[String]
     Ok(())
 }
 
+/// A cell planned robot by robot (steps 1–3), before robot–robot coordination: the
+/// solution, the collision world and the report lines of the run.
+pub(crate) struct Planned {
+    /// Every robot's path, clear of obstacles, no zones yet.
+    pub solution: crate::solution::Solution,
+    /// The cell's collision world.
+    pub world: crate::collide::World,
+    /// What the run did (solver, rounds, roadmaps, segments).
+    pub header: Vec<String>,
+}
+
 /// The full pipeline (steps 1–3): collision world, problem without colliding
-/// configurations, roadmaps (cached on disk), iterated solve/check/plan.
-#[allow(clippy::too_many_arguments)]
-fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64, mode: Coordination) -> Result<(), CliError> {
+/// configurations, roadmaps (cached on disk), iterated solve/check/plan; exit 1 when a
+/// segment cannot be planned around the obstacles.
+pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64) -> Result<Planned, CliError> {
     use crate::collide::World;
     use crate::solve::output::solution_with_paths;
     use crate::solve::pipeline::{self, PipelineOptions};
@@ -138,13 +149,23 @@ fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weigh
     let via = |r: usize, x, y| outcome.via(r, x, y);
     let from_cache = cached.iter().filter(|c| **c).count();
     let info = crate::solution::SolverInfo { roadmaps_from_cache: Some(from_cache), planned_segments: Some(outcome.edges_planned), ..solver_info(kind, seed, result) };
-    let mut solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, true);
-    let cycle_alone = solution.cycle_time;
-    let coord = coordinate(cell, &world, &mut solution, mode).map_err(|e| CliError::failed(format!("{name}: {e}")))?;
-    let mut header = vec![
+    let solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, true);
+    let header = vec![
         run_header(cell, kind, &format!("{} iterations, {} rounds, {:.1} s, seed {seed}", result.iterations, outcome.rounds, result.seconds)),
         format!("roadmaps: {from_cache} of {} loaded from the cache; {} segments checked, {} planned around obstacles", cell.robots.len(), outcome.edges_checked, outcome.edges_planned),
-        format!(
+    ];
+    Ok(Planned { solution, world, header })
+}
+
+/// The full pipeline, then the robot–robot coordination stage (`mode`), then the file
+/// and the summary.
+#[allow(clippy::too_many_arguments)]
+fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64, mode: Coordination) -> Result<(), CliError> {
+    let name = a.cell.display().to_string();
+    let Planned { mut solution, world, mut header } = planned(a, cell, kind, weights, seconds, seed)?;
+    let cycle_alone = solution.cycle_time;
+    let coord = coordinate(cell, &world, &mut solution, mode).map_err(|e| CliError::failed(format!("{name}: {e}")))?;
+    header.push(format!(
             "coordination {}: {} conflicting stretch pairs between {} robot pairs, {} zones, total wait {:.3} s, cycle {:.3} s alone → {:.3} s ({:.2} s)",
             mode.name(),
             coord.conflicts,
@@ -154,8 +175,7 @@ fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weigh
             cycle_alone,
             solution.cycle_time,
             coord.seconds
-        ),
-    ];
+        ));
     for line in coord.unresolved.iter().take(10) {
         header.push(format!("warning: unresolved: {line}"));
     }
