@@ -224,6 +224,13 @@ pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<Stri
         }
         robots.push(Robot { name: &rp.name, index, path, held: per_element, times, spans });
     }
+    // A robot done with its cycle stands at its last point until the cycle ends.
+    let cycle = robots.iter().filter_map(|r| r.times.last().map(|t| t.1)).fold(0.0, f64::max);
+    for r in &mut robots {
+        if let Some(t) = r.times.last_mut() {
+            t.1 = cycle;
+        }
+    }
     check_nominal_zones(&robots, &mut errors);
     let m = world.safety_margin();
     for a in 0..robots.len() {

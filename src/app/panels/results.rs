@@ -39,6 +39,9 @@ pub fn show(ui: &mut Ui, cell: &Cell, shown: Option<&Shown>, live: bool, stale: 
         ui.label("Paths");
         if sol.collision_free {
             ui.colored_label(Color32::from_rgb(110, 200, 110), "collision-free (every segment checked)");
+        } else if sol.solver.planned_segments.is_some() {
+            // Planned around the obstacles, but robots can meet (a neighbour at home).
+            ui.colored_label(WARN, "clear of obstacles; robots not collision-free (see the warnings)");
         } else {
             ui.colored_label(WARN, "not collision-checked");
         }
