@@ -3,6 +3,7 @@
 //! to an exit code (0 success, 1 the work failed, 2 bad input or usage).
 
 mod bench;
+mod bench_coord;
 mod bench_motion;
 mod bench_paper;
 mod bench_tsp;
@@ -151,6 +152,11 @@ pub enum Command {
         /// Search threads (default: all cores).
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Robot–robot interference: aware (default), post (zones and waits after
+        /// planning) or off (ignored; the solution is then not collision-free when robots
+        /// can interfere).
+        #[arg(long, default_value = "aware")]
+        coordination: String,
     },
     /// Validates a solution against its cell, independently of the solver.
     Check {
@@ -270,6 +276,8 @@ pub enum BenchCommand {
     },
     /// The paper's comparison: min-sum, min-max, EQ, MM, MS weightings on p1-p4 with both solvers (Markdown table, PNG chart).
     Paper(bench_paper::PaperArgs),
+    /// Robot–robot coordination off / post / aware on one plan per cell: cycle, waits, zones, check (Markdown table).
+    Coordination(bench_coord::CoordArgs),
     /// A solution's segment and cycle times against an independent time-optimal
     /// parameterisation of the same path (phase-plane integration).
     Motion {
@@ -302,8 +310,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Robots { json } => kinematics::robots(json),
         Command::Validate { cell, json } => cell_cmd::validate(&cell, json),
         Command::Import { cell, csv, out } => cell_cmd::import(&cell, &csv, out.as_deref()),
-        Command::Solve { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads } => {
-            solve_cmd::run(solve_cmd::SolveArgs { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads })
+        Command::Solve { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads, coordination } => {
+            solve_cmd::run(solve_cmd::SolveArgs { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads, coordination })
         }
         Command::Check { cell, solution, json } => check_cmd::check(&cell, &solution, json),
         Command::Demo { name, list, out } => demo::demo(name.as_deref(), list, out.as_deref()),
@@ -323,6 +331,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             BenchCommand::Prm { cell, robot, nodes, seed } => bench::prm(&cell, &robot, nodes, seed),
             BenchCommand::Mtsp { file, salesmen, objective, run } => bench_tsp::mtsp(&file, salesmen, &objective, run.seconds, run.seed, run.threads, run.iterations),
             BenchCommand::Paper(args) => bench_paper::run(&args),
+            BenchCommand::Coordination(args) => bench_coord::run(&args),
             BenchCommand::Motion { cell, solution, metric, grid } => bench_motion::run(&cell, &solution, metric.as_deref(), grid),
             BenchCommand::Gtsp { file, run } => bench_tsp::gtsp(&file, run.seconds, run.seed, run.threads, run.iterations),
         },
