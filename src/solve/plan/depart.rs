@@ -10,8 +10,11 @@ use crate::collide::World;
 use crate::geom::{Joints, Pose};
 
 /// Distances (metres) the TCP is backed off along its z axis: the chain starts at the
-/// first of them that works and goes on outwards while each next one works.
-pub const DEPART_DISTANCES: [f64; 6] = [0.10, 0.15, 0.20, 0.30, 0.45, 0.60];
+/// first of them that works and goes on outwards while each next one works. The first,
+/// 60 mm, is just beyond the default 50 mm margin the tip must keep from a sheet square
+/// to the axis once it is off the weld, for welds at the edge of a robot's reach (p4's
+/// W015 for R3 is not reachable 100 mm back).
+pub const DEPART_DISTANCES: [f64; 7] = [0.06, 0.10, 0.15, 0.20, 0.30, 0.45, 0.60];
 
 impl Roadmap {
     /// The departure from a weld at configuration `q` (target `target`), as a chain of

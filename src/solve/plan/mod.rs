@@ -64,8 +64,10 @@
 //! the weld has the target at an end, so only that one gets the corridor (exactly as
 //! `takt check` sees the segments of the written path). Every end and chain
 //! configuration is linked to its [`QueryLimits::connect_k`] nearest nodes (with the
-//! target's corridor on the links from the start and into the goal themselves; these
-//! query links are never stored in the roadmap), and A* runs on motion time with the
+//! target's corridor on the links from the start and into the goal themselves), and
+//! every start-side configuration to every goal-side one (a retreat, a move across, an
+//! advance: the usual hop between two welds); these query links are checked only when
+//! a search wants them and never stored in the roadmap. A* runs on motion time with the
 //! admissible heuristic `time(q, goal)`. The edges of the path it returns are then
 //! checked, the ends first (they fail most); an invalid edge is marked and A* runs
 //! again (classic lazy PRM). With no path left the roadmap grows, half uniform and half

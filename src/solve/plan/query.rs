@@ -130,7 +130,7 @@ impl<'a> Query<'a> {
         stats.edges_invalid += 1;
         let mut q = Query { world, goal, limits, ends: vec![(*start, Side::Start, exempt[0]), (*goal, Side::Goal, exempt[1])], out_links: Vec::new(), in_links: Vec::new(), astar: AStar::new(), ids: Vec::new(), stats };
         // Departure and approach chains, joined to their ends (checked valid already).
-        let mut outer = [END, END | 1];
+        let mut sides: [Vec<Ref>; 2] = [vec![END], vec![END | 1]];
         for (end, side) in [(0usize, Side::Start), (1, Side::Goal)] {
             let Some(t) = exempt[end] else { continue };
             let (chain, checks) = map.departure_counted(world, &q.ends[end].0, t);
@@ -144,15 +144,17 @@ impl<'a> Query<'a> {
                 // Only the link at the weld has the target at an end.
                 let exempt = if k == 0 { [Some(t), None] } else { [None, None] };
                 q.out_links.push(Link { from, to, cost, state: EdgeState::Valid, exempt });
+                sides[end].push(i);
                 prev = i;
             }
-            outer[end] = prev;
         }
-        // The ends and the outermost departure / approach across, except the direct
-        // start–goal segment: unchecked.
-        for s in [END, outer[0]] {
-            for g in [END | 1, outer[1]] {
-                if (s, g) == (END, END | 1) || q.out_links.iter().any(|l| l.from == s && l.to == g) {
+        // Every start-side configuration (the start, its departure) to every goal-side
+        // one (the goal, its approach), unchecked, except the direct start–goal segment
+        // (invalid): a retreat along one axis, a move across and an advance along the
+        // other, without a detour through the roadmap.
+        for &s in &sides[0] {
+            for &g in &sides[1] {
+                if (s, g) == (END, END | 1) {
                     continue;
                 }
                 let (a, b) = (&q.ends[(s & !END) as usize], &q.ends[(g & !END) as usize]);
