@@ -333,7 +333,7 @@ fn a_full_run_with_paths_shows_the_roadmap_plays_back_and_exports() {
     // a neighbour standing at home, which no interlock zone can resolve (then the
     // solution says so and is not collision-free).
     assert!(sol.collision_free || sol.solver.planned_segments.is_some(), "every segment checked");
-    assert!(h.query_by_label_contains("collision-free").is_some());
+    assert!(h.query_all_by_label_contains("collision-free").next().is_some());
 
     // The roadmap of R1 in joints 2 and 3 (the paper's Fig. 9), and in the 3D view.
     h.get_by_label("Roadmap").click();
@@ -360,8 +360,11 @@ fn a_full_run_with_paths_shows_the_roadmap_plays_back_and_exports() {
     h.run();
     choose_in_dialog(&mut h, "Folder:", &dir, "Export here");
     assert!(h.query_by_label_contains("exported").is_some());
-    let files: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
-    assert_eq!(files.len(), 3, "one program per robot");
+    let files: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    // One program per robot, and the zones for the cell controller when there are any.
+    let programs = files.iter().filter(|f| *f != "interlocks.csv").count();
+    assert_eq!(programs, 3, "one program per robot: {files:?}");
+    assert_eq!(files.iter().any(|f| f == "interlocks.csv"), !sol.interlocks.is_empty(), "{files:?}");
 }
 
 #[test]

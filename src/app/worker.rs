@@ -390,7 +390,7 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
     out.stage("coordinating the robots (zones and waits)");
     let coord = crate::solve::coord::coordinate(cell, &world, &mut solution, crate::solve::coord::Coordination::default())?;
     if !coord.unresolved.is_empty() {
-        warnings.push(format!("{} robot–robot conflict(s) with a robot at home (not collision-free): {}", coord.unresolved.len(), coord.unresolved.iter().take(3).cloned().collect::<Vec<_>>().join("; ")));
+        warnings.push(format!("{} robot–robot conflict(s) with a neighbour at home: not collision-free", coord.unresolved.len()));
     }
     let roadmaps = planner
         .into_roadmaps()

@@ -41,7 +41,7 @@ pub fn show(ui: &mut Ui, cell: &Cell, shown: Option<&Shown>, live: bool, stale: 
             ui.colored_label(Color32::from_rgb(110, 200, 110), "collision-free (every segment checked)");
         } else if sol.solver.planned_segments.is_some() {
             // Planned around the obstacles, but robots can meet (a neighbour at home).
-            ui.colored_label(WARN, "clear of obstacles; robots not collision-free (see the warnings)");
+            ui.colored_label(WARN, "robots may interfere");
         } else {
             ui.colored_label(WARN, "not collision-checked");
         }

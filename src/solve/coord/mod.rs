@@ -91,7 +91,7 @@ pub struct CoordReport {
     pub seconds: f64,
 }
 
-/// `robot R1 at path[0] (home)` / `robot R1 on path[2] → path[3]`.
+/// `robot R1 at path[0] (home)` / `robot R1 on path[2] -> path[3]`.
 fn element_label(name: &str, path: &[PathPoint], e: usize) -> String {
     let label = |i: usize| match path.get(i).map(|p| &p.kind) {
         Some(PointKind::Home) => format!("path[{i}] (home)"),
@@ -101,7 +101,7 @@ fn element_label(name: &str, path: &[PathPoint], e: usize) -> String {
     if e % 2 == 0 {
         format!("robot {name} at {}", label(e / 2))
     } else {
-        format!("robot {name} on {} → {}", label(e / 2), label(e / 2 + 1))
+        format!("robot {name} on {} -> {}", label(e / 2), label(e / 2 + 1))
     }
 }
 
