@@ -362,9 +362,11 @@ fn a_full_run_with_paths_shows_the_roadmap_plays_back_and_exports() {
     h.run();
     choose_in_dialog(&mut h, "Folder:", &dir, "Export here");
     assert!(h.query_by_label_contains("exported").is_some());
-    // One program per robot, and the zones' interlocks.csv when the run made zones.
-    let files: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n != "interlocks.csv").collect();
-    assert_eq!(files.len(), 3, "one program per robot: {files:?}");
+    let files: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    // One program per robot, and the zones for the cell controller when there are any.
+    let programs = files.iter().filter(|f| *f != "interlocks.csv").count();
+    assert_eq!(programs, 3, "one program per robot: {files:?}");
+    assert_eq!(files.iter().any(|f| f == "interlocks.csv"), !sol.interlocks.is_empty(), "{files:?}");
 }
 
 #[test]
