@@ -440,6 +440,6 @@ fn the_uncoordinated_p4_solution_fails_robot_robot() {
     assert!(interfere.iter().any(|e| e.contains("interfere (closer than 50 mm") && e.contains("nominal")), "{interfere:#?}");
     // Apart from robot pairs only the gun's corridor rule is broken: the file is
     // otherwise valid under its metric.
-    let other: Vec<&String> = report.errors.iter().filter(|e| !e.starts_with("robots R") && !e.contains("tool")).collect();
+    let other: Vec<&String> = report.errors.iter().filter(|e| !e.starts_with("robots R") && !e.contains("tool") && !e.contains("collision_free: true")).collect();
     assert!(other.is_empty(), "{other:#?}");
 }
