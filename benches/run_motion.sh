@@ -36,13 +36,20 @@ OUT=benches/results/motion.md
 for c in p1 p2 p3 p4; do
   $TAKT demo "$c" --out "$WORK/$c.cell.json"
   $TAKT solve "$WORK/$c.cell.json" --seconds "$SECONDS_PER_CELL" --out "$WORK/$c.sol.json" > /dev/null
-  $TAKT check "$WORK/$c.cell.json" "$WORK/$c.sol.json" > "$WORK/$c.check.txt" || { cat "$WORK/$c.check.txt"; exit 1; }
+  # The verdict is recorded, not required: the clock is compared on the executed path
+  # whatever else check finds (robot–robot conflicts no zone resolves, say).
+  if $TAKT check "$WORK/$c.cell.json" "$WORK/$c.sol.json" > "$WORK/$c.check.txt"; then verdict=valid; else verdict="invalid ($(grep -c '^error' "$WORK/$c.check.txt") errors)"; fi
+  echo "$c: takt check: $verdict" >> "$WORK/verdicts.txt"
   $TAKT bench motion "$WORK/$c.cell.json" "$WORK/$c.sol.json" > "$WORK/$c.motion.json"
   $TAKT bench motion "$WORK/$c.cell.json" "$WORK/$c.sol.json" --metric s-curve > "$WORK/$c.scurve.json"
   "$PY" benches/motion_reference.py "$WORK/$c.motion.json" --scurve-json "$WORK/$c.scurve.json" --markdown "$c" | tail -1 >> "$WORK/table.md"
 done
 {
   cat "$WORK/table.md"
+  echo
+  echo "\`takt check\` of each solution (all rules: obstacles, corridor, robot pairs, zones):"
+  echo
+  sed 's/^/- /' "$WORK/verdicts.txt"
   echo
   echo "Machine: $(nproc) cores; $(date -u +%Y-%m-%d)."
 } > "$OUT"

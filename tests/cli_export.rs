@@ -57,10 +57,9 @@ fn p1_with_planned_paths_exports_to_ls_and_csv() {
         assert_eq!(count, mn.len(), "{}: LINE_COUNT", rp.name);
         let vias = rp.path.iter().filter(|p| p.kind == PointKind::Via).count();
         vias_total += vias;
-        // A via point with an interlock handshake is an exact stop.
-        let blended = rp.path.iter().filter(|p| p.kind == PointKind::Via && p.acquire.is_empty() && p.release.is_empty()).count();
-        assert_eq!(mn.iter().filter(|l| l.contains("CNT100")).count(), blended, "{}: a CNT100 move per via point without handshake", rp.name);
-        assert_eq!(mn.iter().filter(|l| l.contains("FINE")).count(), rp.path.len() - blended, "{}: FINE at home, targets and handshakes", rp.name);
+        // The robot stops at every point (no --blend-vias), as the times and checks assume.
+        assert_eq!(mn.iter().filter(|l| l.contains("CNT100")).count(), 0, "{}: no blended moves", rp.name);
+        assert_eq!(mn.iter().filter(|l| l.contains("FINE")).count(), rp.path.len(), "{}: FINE at every point", rp.name);
         assert_eq!(text.matches("\nP[").count(), rp.path.len(), "{}: a record per point", rp.name);
         assert_eq!(mn.iter().filter(|l| l.contains("CALL SPOT")).count(), rp.targets.len());
         assert!(text.contains("DATE 23-11-14"), "SOURCE_DATE_EPOCH dates the program");

@@ -191,8 +191,9 @@ fn fanuc_to_urdf(d: [f64; 6]) -> Joints {
     d.map(f64::to_radians)
 }
 
+/// LS options with via points blended (`--blend-vias`), so the tests see both move kinds.
 fn ls_options(positions: LsPositions) -> ExportOptions {
-    ExportOptions { call: Some("SPOT".into()), fanuc: LsOptions { positions, uframe: 0, utool: 1, created_unix: 1_700_000_000 }, ..Default::default() }
+    ExportOptions { call: Some("SPOT".into()), fanuc: LsOptions { positions, uframe: 0, utool: 1, created_unix: 1_700_000_000 }, blend_vias: true, ..Default::default() }
 }
 
 #[test]
@@ -372,7 +373,8 @@ fn krl_has_one_ptp_per_point_with_the_joints() {
     for (i, (line, p)) in ptp.iter().zip(&rp.path).enumerate() {
         let name = line.split_whitespace().nth(1).unwrap();
         assert_eq!(name, format!("XP{}", i + 1));
-        assert_eq!(line.contains("C_PTP"), p.kind == PointKind::Via, "{line}");
+        // By default the robot stops at every point, as the motion model and the checks assume.
+        assert!(!line.contains("C_PTP"), "{line} ({:?})", p.kind);
         // KUKA: A1..A6 are the URDF joints.
         assert_joints(&points[name].map(f64::to_radians), &p.joints, 0.0005 + 1e-9, line);
     }
@@ -392,8 +394,8 @@ fn rapid_has_one_moveabsj_per_point_with_the_joints() {
     for (i, (line, p)) in moves.iter().zip(&rp.path).enumerate() {
         let name = line["MoveAbsJ ".len()..].split('\\').next().unwrap();
         assert_eq!(name, format!("jt{}", i + 1));
-        let zone = if p.kind == PointKind::Via { ", z50," } else { ", fine," };
-        assert!(line.contains(zone), "{line}");
+        // By default the robot stops at every point, as the motion model and the checks assume.
+        assert!(line.contains(", fine,"), "{line} ({:?})", p.kind);
         // IRB 2400 parallel linkage: controller J3 = URDF J3 + J2.
         let mut d = targets[name];
         d[2] -= d[1];

@@ -38,6 +38,11 @@ pub struct ExportArgs {
     /// of the solution uses io-base + k − 1.
     #[arg(long, default_value_t = 1)]
     pub io_base: u32,
+    /// Let the controller blend past via points (CNT100 / C_PTP / z50) instead of
+    /// stopping at them; the path then cuts inside the checked one and the cycle is not
+    /// the predicted one.
+    #[arg(long)]
+    pub blend_vias: bool,
 }
 
 /// Runs `takt export`.
@@ -50,7 +55,7 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
         SolutionError::Write { .. } => CliError::failed(e.to_string()),
         _ => CliError::bad_input(e.to_string()),
     })?;
-    let opts = ExportOptions { call: a.call.clone(), fanuc: LsOptions { positions, uframe: a.uframe, utool: a.utool, ..LsOptions::default() }, io_base: a.io_base };
+    let opts = ExportOptions { call: a.call.clone(), fanuc: LsOptions { positions, uframe: a.uframe, utool: a.utool, ..LsOptions::default() }, io_base: a.io_base, blend_vias: a.blend_vias };
     let where_ = format!("{} with {}", a.solution.display(), a.cell.display());
     let files = export(&cell, &sol, format, &opts).map_err(|e| export_error(&where_, e))?;
     let written = write_files(&a.out, &files).map_err(|e| export_error(&where_, e))?;

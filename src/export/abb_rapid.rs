@@ -6,7 +6,7 @@
 //!   ...
 //!   PROC main()
 //!     MoveAbsJ jt1\NoEOffs, vmax, fine, tool0; ! home
-//!     MoveAbsJ jt2\NoEOffs, vmax, z50, tool0; ! via
+//!     MoveAbsJ jt2\NoEOffs, vmax, fine, tool0; ! via
 //!     MoveAbsJ jt3\NoEOffs, vmax, fine, tool0; ! W001
 //!     SPOT;
 //!     ...
@@ -16,8 +16,8 @@
 //!
 //! - One `MoveAbsJ` per path point to a `jointtarget` (robot axes in degrees, the
 //!   controller's convention from [`super::controller`]: for the IRB 2400's parallel
-//!   linkage J3 = URDF J3 + J2; external axes unused, `9E+09`), at `vmax`, zone `z50` at
-//!   via points and `fine` at home and targets, with `tool0` (the joint move does not
+//!   linkage J3 = URDF J3 + J2; external axes unused, `9E+09`), at `vmax`, zone `fine` at
+//!   every point (`z50` at via points with `blend_vias`), with `tool0` (the joint move does not
 //!   depend on the tool). The call hook (`NAME;`) follows each target.
 //! - Targets are `jt1`, `jt2`, … in path order.
 //! - Interlocks ([`super::interlocks`]): after the move to a point, `SetDO doZoneN, 0`
@@ -46,6 +46,7 @@ pub fn write(job: &RobotJob<'_>, controller: &Controller, opts: &ExportOptions) 
         let (zone, what) = match &p.kind {
             PointKind::Home => ("fine", "home".to_string()),
             PointKind::Via if job.has_handshake(i) => ("fine", "via (interlock)".to_string()),
+            PointKind::Via if job.stops_at(i, opts) => ("fine", "via".to_string()),
             PointKind::Via => ("z50", "via".to_string()),
             PointKind::Target(id) => ("fine", ascii(id)),
         };

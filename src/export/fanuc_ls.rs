@@ -11,7 +11,7 @@
 //!    2:  UTOOL_NUM=1 ;
 //!    3:  ! home ;
 //!    4:J P[1] 100% FINE    ;
-//!    5:J P[2] 100% CNT100    ;
+//!    5:J P[2] 100% FINE    ;
 //!    6:  ! W001 ;
 //!    7:J P[3] 100% FINE    ;
 //!    8:  CALL SPOT    ;
@@ -28,7 +28,8 @@
 //!
 //! - Every path point is one joint move at 100 %: `FINE` at home and at targets (after
 //!   a remark naming the target, and followed by the call hook when one is set),
-//!   `CNT100` at via points.
+//!   `FINE` at via points too (the motion model stops there); `CNT100` with
+//!   [`ExportOptions::blend_vias`](super::ExportOptions::blend_vias).
 //! - Positions are joint records in degrees with the J2/J3 interaction applied
 //!   (controller J3 = URDF J3 − J2, see [`super::controller`]), or with
 //!   [`LsPositions::Cartesian`] the TCP in the robot's world frame (user frame 0:
@@ -153,7 +154,7 @@ fn header_lines(opts: &LsOptions) -> Vec<Line> {
 /// The `/MN` lines of path point `i`.
 fn point_lines(i: usize, p: &PathPoint, job: &RobotJob<'_>, opts: &ExportOptions) -> Vec<Line> {
     let (release, acquire) = job.handshakes(i, opts);
-    let stop = job.has_handshake(i);
+    let stop = job.stops_at(i, opts);
     let mut v = match &p.kind {
         PointKind::Home => vec![Line::Remark("home".into()), Line::Move { point: i, fine: true }],
         PointKind::Via => vec![Line::Move { point: i, fine: stop }],

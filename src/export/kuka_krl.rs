@@ -6,7 +6,7 @@
 //!   BAS(#INITMOV, 0)
 //!   $APO.CPTP = 100
 //!   PTP XP1 ; home
-//!   PTP XP2 C_PTP ; via
+//!   PTP XP2 ; via
 //!   PTP XP3 ; W001
 //!   SPOT( )
 //!   ...
@@ -20,7 +20,8 @@
 //!
 //! - One axis-specific `PTP` per path point to an `E6AXIS` point (A1–A6 in degrees,
 //!   the URDF joints unchanged, see [`super::controller`]; no external axes), approximated
-//!   (`C_PTP`, `$APO.CPTP` = 100 %) at via points, exact at home and at targets, the
+//!   (`C_PTP`, `$APO.CPTP` = 100 %) at via points only with `blend_vias` (else exact,
+//!   as the motion model stops there), exact at home and at targets, the
 //!   call hook (`NAME( )`) after each target. `BAS(#INITMOV, 0)` sets the default speeds and
 //!   accelerations (100 % axis speed) as KUKA's templates do.
 //! - Points are `XP1`, `XP2`, … in path order.
@@ -53,6 +54,7 @@ pub fn write(job: &RobotJob<'_>, controller: &Controller, opts: &ExportOptions) 
         let _ = match &p.kind {
             PointKind::Home => writeln!(src, "  PTP {point} ; home"),
             PointKind::Via if job.has_handshake(i) => writeln!(src, "  PTP {point} ; via (interlock)"),
+            PointKind::Via if job.stops_at(i, opts) => writeln!(src, "  PTP {point} ; via"),
             PointKind::Via => writeln!(src, "  PTP {point} C_PTP ; via"),
             PointKind::Target(id) => writeln!(src, "  PTP {point} ; {}", comment(id)),
         };

@@ -5,9 +5,9 @@
 //! - [`fanuc_ls`]: FANUC TP ASCII (`.ls`), joint or Cartesian position records, split
 //!   into called parts above [`fanuc_ls::MAX_LINES`] lines;
 //! - [`kuka_krl`]: KUKA KRL (`.src` + `.dat`), axis-specific `PTP` to `E6AXIS` points,
-//!   approximated (`C_PTP`) at via points;
-//! - [`abb_rapid`]: ABB RAPID (`.mod`), `MoveAbsJ` to `jointtarget`s, `z50` at via
-//!   points and `fine` at targets and home;
+//!   exact at every point (`C_PTP` at via points with `blend_vias`);
+//! - [`abb_rapid`]: ABB RAPID (`.mod`), `MoveAbsJ` to `jointtarget`s, `fine` at every
+//!   point (`z50` at via points with `blend_vias`);
 //! - [`csv`]: one row per path point, for every robot model.
 //!
 //! A solution with interlock zones adds the I/O handshakes to every program and the
@@ -41,7 +41,7 @@ pub use controller::{Controller, J23, Vendor};
 pub use files::write_files;
 
 use crate::cell::{Cell, CellRobot};
-use crate::solution::{RobotPath, Solution};
+use crate::solution::{PointKind, RobotPath, Solution};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -105,13 +105,18 @@ pub struct ExportOptions {
     pub fanuc: fanuc_ls::LsOptions,
     /// The I/O number of the first interlock zone ([`interlocks`]).
     pub io_base: u32,
+    /// Let the controller blend past via points (FANUC `CNT100`, KUKA `C_PTP`, ABB
+    /// `z50`) instead of stopping at them. Off by default: takt's motion model, its
+    /// times and its collision checks are for the straight segments with a stop at every
+    /// point; a blended corner cuts inside them by an amount the controller decides.
+    pub blend_vias: bool,
 }
 
 impl Default for ExportOptions {
     /// No call hook; FANUC joint records, user frame 0, tool frame 1, dated now; zone
     /// I/O from 1.
     fn default() -> Self {
-        Self { call: None, fanuc: fanuc_ls::LsOptions::default(), io_base: interlocks::DEFAULT_IO_BASE }
+        Self { call: None, fanuc: fanuc_ls::LsOptions::default(), io_base: interlocks::DEFAULT_IO_BASE, blend_vias: false }
     }
 }
 
@@ -213,6 +218,13 @@ impl RobotJob<'_> {
     /// True when path point `i` has a handshake (it must be an exact stop).
     pub fn has_handshake(&self, i: usize) -> bool {
         self.path.path.get(i).is_some_and(|p| !p.acquire.is_empty() || !p.release.is_empty())
+    }
+
+    /// Whether the robot stops exactly at path point `i`: always, except at a via point
+    /// without a handshake when `opts.blend_vias` asks for blending.
+    pub fn stops_at(&self, i: usize, opts: &ExportOptions) -> bool {
+        let via = self.path.path.get(i).is_some_and(|p| p.kind == PointKind::Via);
+        !(via && opts.blend_vias) || self.has_handshake(i)
     }
 
     /// Header comment lines (no comment marker): what the program is and where it came from.
