@@ -162,22 +162,42 @@ fn a_straight_approach_along_the_axis_into_a_box_face_is_accepted() {
     assert!(rep.is_valid(), "{:?}", rep.errors);
 }
 
-/// Two targets 300 mm apart in the air (y = ∓150 mm), and a post between them whose top
-/// the tip passes about 11 mm above, where the TCP is 150 mm from both: with an on/off
-/// exemption by distance to the nearer target only a stretch of a few millimetres
-/// there is checked at all.
+/// The configurations at the targets `a` to either side (y = ∓a) of the zero
+/// configuration's TCP, and the point of the segment between them where the TCP is
+/// farthest from the nearer of the two: its parameter and that distance.
+fn two_targets(cell: &Cell, a: f64) -> (Joints, Joints, f64, f64) {
+    let (q1, q2) = (config_at(cell, DVec3::new(0.0, -a, 0.0)), config_at(cell, DVec3::new(0.0, a, 0.0)));
+    let r = &cell.robots[0];
+    let (p1, p2) = (r.tcp_in_world(&q1).translation, r.tcp_in_world(&q2).translation);
+    let nearer = |t: f64| {
+        let p = r.tcp_in_world(&std::array::from_fn(|j| q1[j] + (q2[j] - q1[j]) * t)).translation;
+        (p - p1).length().min((p - p2).length())
+    };
+    let (t, d) = (0..=20_000).map(|i| f64::from(i) / 20_000.0).map(|t| (t, nearer(t))).fold((0.0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
+    (q1, q2, t, d)
+}
+
+/// Two targets 250–320 mm apart in the air (y = ∓a), placed so that along the segment between
+/// them the TCP comes no farther than 150.1 mm from the nearer one: an on/off exemption
+/// by distance to the nearer target (150 mm) would check the tip only over a stretch of
+/// about 0.2 mm there, which a grid step (0.04–0.7 mm of TCP motion here) may or may not
+/// hit. A post under that point, 11 mm below the tip.
 #[test]
 fn the_verdict_between_two_targets_does_not_depend_on_the_sampling_step() {
     let mut cell = one_robot();
-    let (q1, q2) = (config_at(&cell, DVec3::new(0.0, -0.15, 0.0)), config_at(&cell, DVec3::new(0.0, 0.15, 0.0)));
-    let home = config_at(&cell, DVec3::new(-0.1, -0.15, 0.0));
-    cell.robots[0].home = home;
-    let (t1, t2) = (target(&cell, "W1", DVec3::new(0.0, -0.15, 0.0)), target(&cell, "W2", DVec3::new(0.0, 0.15, 0.0)));
+    let (mut lo, mut hi) = (0.10, 0.16);
+    for _ in 0..30 {
+        let a = 0.5 * (lo + hi);
+        if two_targets(&cell, a).3 > 0.1501 { hi = a } else { lo = a }
+    }
+    let a = 0.5 * (lo + hi);
+    let (q1, q2, t, d) = two_targets(&cell, a);
+    assert!((d - 0.1501).abs() < 1e-5 && (0.25..0.32).contains(&(2.0 * a)), "{a} {d}");
+    cell.robots[0].home = config_at(&cell, DVec3::new(-0.1, -a, 0.0));
+    let (t1, t2) = (target(&cell, "W1", DVec3::new(0.0, -a, 0.0)), target(&cell, "W2", DVec3::new(0.0, a, 0.0)));
     cell.targets.extend([t1, t2]);
-    // The TCP's height half way between the two targets.
-    let mid: Joints = std::array::from_fn(|j| 0.5 * (q1[j] + q2[j]));
-    let low = cell.robots[0].tcp_in_world(&mid).translation.z - 0.010 - 0.011;
-    cell.obstacles.push(boxed("post", DVec3::new(2.2325, 0.0, low - 0.05), [0.035, 0.02, 0.1]));
+    let low = cell.robots[0].tcp_in_world(&std::array::from_fn(|j| q1[j] + (q2[j] - q1[j]) * t)).translation;
+    cell.obstacles.push(boxed("post", DVec3::new(2.2375, low.y, low.z - 0.021 - 0.05), [0.035, 0.02, 0.1]));
     let world = World::new(&cell).unwrap();
     assert!(world.target_clear(0, &q1, 0) && world.target_clear(0, &q2, 1));
     assert!(!solver_verdict(&cell, &q1, &q2, [Some(0), Some(1)]));
