@@ -183,7 +183,7 @@ fn solid(index: usize, name: &str, shape: &ObstacleShape) -> Result<Solid, Strin
         ObstacleShape::Box { size, .. } => (SharedShape::new(Cuboid::new((*size * 0.5).as_vec3())), false),
         ObstacleShape::Cylinder { radius, length, .. } => {
             // The cell's cylinders run along their z axis, parry's along y.
-            pose = pose * PPose::from_parts(Vec3::ZERO, Quat::from_rotation_x(std::f32::consts::FRAC_PI_2));
+            pose *= PPose::from_parts(Vec3::ZERO, Quat::from_rotation_x(std::f32::consts::FRAC_PI_2));
             (SharedShape::new(Cylinder::new((*length * 0.5) as f32, *radius as f32)), false)
         }
         ObstacleShape::Mesh { mesh, .. } => {

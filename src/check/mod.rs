@@ -574,6 +574,7 @@ impl<'a> Checker<'a> {
         self.world.config_valid(robot, q, None) && self.gun_contact(robot, q, targets).is_none()
     }
 
+    /// What the gun of robot `robot` at `q` hits under the corridor rule of `targets`.
     fn gun_contact(&self, robot: usize, q: &Joints, targets: &[usize]) -> Option<String> {
         let frames: Vec<&Target> = targets.iter().map(|&t| &self.cell.targets[t]).collect();
         self.obstacles.gun_contact(&self.cell.robots[robot], &self.guns[robot], q, &frames)
