@@ -21,8 +21,11 @@
 //! corridor, so what is checked changes continuously with the configuration: there is
 //! no on/off switch that a sampling step could jump over. The only jumps are where the
 //! axis just grazes the shrunk corridor's boundary (lies on its mantle or end face);
-//! there the exempt part can only vanish, never appear: the set of colliding
-//! configurations stays open, like every margin test.
+//! there the exempt part can only vanish, never appear, and the gun body's margin
+//! (the full margin times [`TipRest::outside_share`]) can only rise: the set of
+//! colliding configurations stays open, like every margin test. Between two checked
+//! configurations at most a step apart, a tip point that was exempt at either stays
+//! within a step of the corridor; every other point keeps the margin less a step.
 
 use glam::DVec3;
 
