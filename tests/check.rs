@@ -422,3 +422,24 @@ fn path_shape_errors() {
     assert!(rep.errors.iter().any(|e| e.contains(&format!("robot {}: missing from the solution", removed["name"].as_str().unwrap()))), "{:?}", rep.errors);
 }
 
+
+/// The p4 solution the README showed before robots were coordinated (planned robot by
+/// robot, no zones, times from the paper's eq. (6)): robots overlap on the shared clock,
+/// and the robot–robot check must fail it, naming both robots and the nominal time. (It
+/// also breaks the approach-corridor rule near several welds.)
+#[test]
+fn the_uncoordinated_p4_solution_fails_robot_robot() {
+    let mut cell = takt::cell::demo::load("p4").unwrap();
+    cell.settings.metric = takt::motion::Metric::MaxJointTime;
+    let sol = Solution::load(Path::new("tests/fixtures/check/p4_uncoordinated.solution.json")).unwrap();
+    let report = takt::check::check(&cell, &sol);
+    assert!(!report.is_valid());
+    let interfere: Vec<&String> = report.errors.iter().filter(|e| e.contains(" interfere ")).collect();
+    assert!(!interfere.is_empty(), "{:#?}", report.errors);
+    assert!(interfere.iter().all(|e| e.starts_with("robots R")), "{interfere:#?}");
+    assert!(interfere.iter().any(|e| e.contains("interfere (closer than 50 mm") && e.contains("nominal")), "{interfere:#?}");
+    // Apart from robot pairs only the gun's corridor rule is broken: the file is
+    // otherwise valid under its metric.
+    let other: Vec<&String> = report.errors.iter().filter(|e| !e.starts_with("robots R") && !e.contains("tool") && !e.contains("collision_free: true")).collect();
+    assert!(other.is_empty(), "{other:#?}");
+}

@@ -182,3 +182,64 @@ fn an_array_of_the_wrong_length_names_its_field() {
         refused(&takt(&["validate", p.to_str().unwrap()]), &[field, counts]);
     }
 }
+
+/// `export` and `check` agree: a via point beyond a joint limit is refused by both.
+#[test]
+fn export_refuses_what_check_rejects() {
+    let dir = tempfile::tempdir().unwrap();
+    let sol = dir.path().join("s.json");
+    let o = takt(&["solve", CELL, "--no-plan", "--iterations", "100", "--threads", "1", "--out", sol.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&sol).unwrap()).unwrap();
+    let path = doc["robots"][0]["path"].as_array_mut().unwrap();
+    let mut via = path[1].clone();
+    via["kind"] = "via".into();
+    via.as_object_mut().unwrap().remove("target");
+    via["joints"][0] = serde_json::json!(1e308);
+    path.insert(1, via);
+    std::fs::write(&sol, doc.to_string()).unwrap();
+    let check = takt(&["check", CELL, sol.to_str().unwrap()]);
+    assert_ne!(check.status.code(), Some(0), "check must reject it");
+    let out = dir.path().join("programs");
+    refused(&takt(&["export", CELL, sol.to_str().unwrap(), "--format", "csv", "--out", out.to_str().unwrap()]), &["path[1]", "J1", "outside its limits"]);
+    assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn a_nan_joint_origin_names_that_joint() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("assets/robots/fanuc-r2000ic-165f.urdf").unwrap();
+    let start = text.find("<joint name=\"joint_3\"").unwrap();
+    let at = start + text[start..].find("<origin xyz=\"").unwrap() + "<origin xyz=\"".len();
+    let edited = format!("{}NaN{}", &text[..at], &text[at + text[at..].find(' ').unwrap()..]);
+    let p = dir.path().join("nan.urdf");
+    std::fs::write(&p, edited).unwrap();
+    refused(&takt(&["fk", p.to_str().unwrap(), "--joints", "0,0,0,0,0,0"]), &["joint_3", "origin"]);
+}
+
+#[test]
+fn coordinates_too_large_to_sum_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("big.tsp");
+    std::fs::write(&f, "NAME : big\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1e308 0\n3 -1e308 1e308\nEOF\n").unwrap();
+    refused(&takt(&["bench", "mtsp", f.to_str().unwrap(), "--salesmen", "2", "--seconds", "1"]), &["coordinate", "1e12"]);
+}
+
+/// A huge obstacle (1e10 mm) renders with a coarser floor grid instead of billions of
+/// grid lines.
+#[test]
+fn a_huge_cell_renders_with_a_coarser_grid() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(CELL).unwrap()).unwrap();
+    doc["obstacles"] = serde_json::json!([{ "name": "huge", "box": { "center": [0, 0, -6e9], "size": [1e10, 1e10, 1e10] } }]);
+    let p = dir.path().join("c.cell.json");
+    std::fs::write(&p, doc.to_string()).unwrap();
+    let out = dir.path().join("x.png");
+    let o = takt(&["render", p.to_str().unwrap(), "--out", out.to_str().unwrap(), "--size", "64x48"]);
+    match o.status.code() {
+        Some(0) => assert!(out.exists()),
+        // No graphics adapter outside CI: the message names the package.
+        Some(1) if std::env::var_os("CI").is_none() => assert!(stderr(&o).contains("mesa-vulkan-drivers"), "{}", stderr(&o)),
+        _ => panic!("render of a huge cell: {:?} {}", o.status, stderr(&o)),
+    }
+}
