@@ -300,7 +300,8 @@ impl Profile {
     /// Path parameter at time `t` (clamped: 0 before, 1 after).
     pub fn position(&self, t: f64) -> f64 {
         let total = self.duration();
-        if !(total > 0.0) || t >= total {
+        // A NaN duration (never produced by the constructors) counts as no motion.
+        if total.is_nan() || total <= 0.0 || t >= total {
             return 1.0;
         }
         if t <= 0.0 {
@@ -320,7 +321,7 @@ impl Profile {
     /// Path speed at time `t` (0 outside the motion).
     pub fn velocity(&self, t: f64) -> f64 {
         let total = self.duration();
-        if !(total > 0.0) || t <= 0.0 || t >= total {
+        if total.is_nan() || total <= 0.0 || t <= 0.0 || t >= total {
             return 0.0;
         }
         let tr = self.ramp_time();

@@ -163,7 +163,7 @@ fn check_targets(targets: &[&Target], robot_names: &[&str], from: usize, report:
         if let Some(step) = t.spin_step {
             if !step.is_finite() {
                 report.push(format!("{loc}.spin_step"), not_finite(step));
-            } else if step < MIN_SPIN_STEP || step > MAX_SPIN_STEP {
+            } else if !(MIN_SPIN_STEP..=MAX_SPIN_STEP).contains(&step) {
                 // Every step is an IK candidate: below 0.1° a target would have thousands.
                 report.push(format!("{loc}.spin_step"), format!("must be from 0.1° to 360° (found {}°)", num(step.to_degrees())));
             }
