@@ -90,7 +90,7 @@ pub(crate) fn changes(runs: &[Run]) -> Vec<Change> {
 /// The whole report: what was run, every run, the changes, the chart.
 pub(crate) fn markdown(runs: &[Run], s: &Settings, command: &str, chart: &Path, table: &Path) -> String {
     let mut m = String::new();
-    let steps = if s.plan { "steps 1–3 (collision-free paths with via points)" } else { "steps 1–2 (--no-plan: segments not collision-checked)" };
+    let steps = if s.plan { "steps 1–3 (paths clear of the obstacles, with via points; robots not coordinated, the paper's setting)" } else { "steps 1–2 (--no-plan: segments not collision-checked)" };
     let _ = writeln!(m, "# The paper's comparison: min-sum, min-max and sum-max weightings (`takt bench paper`)\n");
     let _ = writeln!(
         m,
