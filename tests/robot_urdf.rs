@@ -141,7 +141,7 @@ fn a_non_opw_chain_names_the_joint() {
     let tilted = text.replace(needle, "<origin rpy=\"0.2 0 0\" xyz=\"0 0 0.705\"/>");
     let dir = shared.join("robots/abb_irb2400");
     let spec = RobotSpec::for_urdf("irb2400.urdf");
-    let err = spec.build_from_urdf_text(&tilted, &dir.join("tilted.urdf"), &dir).unwrap_err().to_string();
+    let err = spec.build_from_urdf_text(&tilted, &dir.join("tilted.urdf"), takt::robot::urdf::MeshFiles::Dir(&dir)).unwrap_err().to_string();
     assert!(err.contains("joint_3") && err.contains("OPW"), "{err}");
 }
 

@@ -1,49 +1,70 @@
 <?xml version="1.0"?>
-<!-- abb-irb2400-10: kinematics from the published OPW parameter set; link geometry is the
-     takt project's own primitive approximation (boxes, cylinders, spheres). -->
+<!-- abb-irb2400-10: kinematics from the published OPW parameter set; link geometry from the
+     vendor's real meshes (see abb-irb2400-10/SOURCES.md): visual meshes as published,
+     collision = convex pieces fitted to them by takt fit-collision (assets/robots/fit.sh). -->
 <robot name="abb-irb2400-10">
   <material name="abb_orange"><color rgba="0.95 0.45 0.1 1"/></material>
   <material name="dark_grey"><color rgba="0.2 0.2 0.2 1"/></material>
   <material name="silver"><color rgba="0.7 0.7 0.72 1"/></material>
   <link name="base_link">
-    <visual><origin xyz="0 0 0.125" rpy="0 0 0"/><geometry><cylinder radius="0.25" length="0.25"/></geometry><material name="dark_grey"/></visual>
-    <collision><origin xyz="0 0 0.125" rpy="0 0 0"/><geometry><cylinder radius="0.255" length="0.26"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/visual/base_link.dae"/></geometry><material name="dark_grey"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/base_link-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/base_link-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/base_link-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/base_link-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/base_link-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/base_link-5.obj"/></geometry></collision>
   </link>
   <link name="link_1">
-    <visual><origin xyz="0.05 0 0.475" rpy="0 0 0"/><geometry><box size="0.45 0.4 0.45"/></geometry><material name="abb_orange"/></visual>
-    <visual><origin xyz="-0.1 0.2 0.55" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.07" length="0.12"/></geometry><material name="dark_grey"/></visual>
-    <collision><origin xyz="0.05 0 0.475" rpy="0 0 0"/><geometry><box size="0.46 0.41 0.46"/></geometry></collision>
-    <collision><origin xyz="-0.1 0.2 0.55" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.075" length="0.13"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/visual/link_1.dae"/></geometry><material name="abb_orange"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_1-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_1-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_1-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_1-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_1-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_1-5.obj"/></geometry></collision>
   </link>
   <link name="link_2">
-    <visual><origin xyz="0 0 0.35" rpy="0 0 0"/><geometry><box size="0.15 0.2 0.8"/></geometry><material name="abb_orange"/></visual>
-    <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.12" length="0.24"/></geometry><material name="abb_orange"/></visual>
-    <collision><origin xyz="0 0 0.35" rpy="0 0 0"/><geometry><box size="0.16 0.21 0.81"/></geometry></collision>
-    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.125" length="0.25"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/visual/link_2.dae"/></geometry><material name="abb_orange"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_2-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_2-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_2-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_2-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_2-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_2-5.obj"/></geometry></collision>
   </link>
   <link name="link_3">
-    <visual><origin xyz="0 0 0.08" rpy="0 0 0"/><geometry><box size="0.3 0.25 0.3"/></geometry><material name="abb_orange"/></visual>
-    <visual><origin xyz="0.03 0 0.135" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.09" length="0.46"/></geometry><material name="abb_orange"/></visual>
-    <visual><origin xyz="-0.2 0 0.135" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.07" length="0.12"/></geometry><material name="dark_grey"/></visual>
-    <collision><origin xyz="0 0 0.08" rpy="0 0 0"/><geometry><box size="0.31 0.26 0.31"/></geometry></collision>
-    <collision><origin xyz="0.03 0 0.135" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.095" length="0.47"/></geometry></collision>
-    <collision><origin xyz="-0.2 0 0.135" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.075" length="0.13"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/visual/link_3.dae"/></geometry><material name="abb_orange"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_3-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_3-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_3-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_3-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_3-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_3-5.obj"/></geometry></collision>
   </link>
   <link name="link_4">
-    <visual><origin xyz="0.21 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.07" length="0.38"/></geometry><material name="abb_orange"/></visual>
-    <visual><origin xyz="0.47 0.075 0" rpy="0 0 0"/><geometry><box size="0.12 0.03 0.11"/></geometry><material name="abb_orange"/></visual>
-    <visual><origin xyz="0.47 -0.075 0" rpy="0 0 0"/><geometry><box size="0.12 0.03 0.11"/></geometry><material name="abb_orange"/></visual>
-    <collision><origin xyz="0.21 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.075" length="0.39"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/visual/link_4.dae"/></geometry><material name="abb_orange"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_4-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_4-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_4-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_4-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_4-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_4-5.obj"/></geometry></collision>
   </link>
   <link name="link_5">
-    <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.055" length="0.13"/></geometry><material name="abb_orange"/></visual>
-    <visual><origin xyz="0.0325 0 0" rpy="0 0 0"/><geometry><box size="0.075 0.09 0.09"/></geometry><material name="abb_orange"/></visual>
-    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.06" length="0.14"/></geometry></collision>
-    <collision><origin xyz="0.0325 0 0" rpy="0 0 0"/><geometry><box size="0.085 0.1 0.1"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/visual/link_5.dae"/></geometry><material name="abb_orange"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_5-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_5-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_5-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_5-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_5-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_5-5.obj"/></geometry></collision>
   </link>
   <link name="link_6">
-    <visual><origin xyz="-0.0075 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.04" length="0.015"/></geometry><material name="silver"/></visual>
-    <collision><origin xyz="-0.0075 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.045" length="0.025"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/visual/link_6.dae"/></geometry><material name="dark_grey"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_6-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_6-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="abb-irb2400-10/collision/link_6-2.obj"/></geometry></collision>
   </link>
   <link name="tool0"/>
   <joint name="joint_1" type="revolute">

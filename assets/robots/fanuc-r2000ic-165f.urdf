@@ -1,47 +1,70 @@
 <?xml version="1.0"?>
-<!-- fanuc-r2000ic-165f: kinematics from the published OPW parameter set; link geometry is the
-     takt project's own primitive approximation (boxes, cylinders, spheres). -->
+<!-- fanuc-r2000ic-165f: kinematics from the published OPW parameter set; link geometry from the
+     vendor's real meshes (see fanuc-r2000ic-165f/SOURCES.md): visual meshes as published,
+     collision = convex pieces fitted to them by takt fit-collision (assets/robots/fit.sh). -->
 <robot name="fanuc-r2000ic-165f">
   <material name="fanuc_yellow"><color rgba="0.96 0.8 0 1"/></material>
   <material name="dark_grey"><color rgba="0.2 0.2 0.2 1"/></material>
   <material name="silver"><color rgba="0.7 0.7 0.72 1"/></material>
   <link name="base_link">
-    <visual><origin xyz="0 0 0.225" rpy="0 0 0"/><geometry><cylinder radius="0.45" length="0.45"/></geometry><material name="dark_grey"/></visual>
-    <collision><origin xyz="0 0 0.225" rpy="0 0 0"/><geometry><cylinder radius="0.455" length="0.46"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/visual/base.dae"/></geometry><material name="dark_grey"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/base_link-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/base_link-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/base_link-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/base_link-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/base_link-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/base_link-5.obj"/></geometry></collision>
   </link>
   <link name="link_1">
-    <visual><origin xyz="0.1 0 0.03" rpy="0 0 0"/><geometry><box size="0.8 0.7 0.5"/></geometry><material name="fanuc_yellow"/></visual>
-    <visual><origin xyz="-0.15 0.3 0.08" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.13" length="0.22"/></geometry><material name="dark_grey"/></visual>
-    <collision><origin xyz="0.1 0 0.03" rpy="0 0 0"/><geometry><box size="0.81 0.71 0.51"/></geometry></collision>
-    <collision><origin xyz="-0.15 0.3 0.08" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.135" length="0.23"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/visual/j1.dae"/></geometry><material name="fanuc_yellow"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J1_link-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J1_link-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J1_link-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J1_link-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J1_link-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J1_link-5.obj"/></geometry></collision>
   </link>
   <link name="link_2">
-    <visual><origin xyz="0 -0.25 0.54" rpy="0 0 0"/><geometry><box size="0.3 0.16 1.2"/></geometry><material name="fanuc_yellow"/></visual>
-    <visual><origin xyz="0 -0.25 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.18" length="0.16"/></geometry><material name="fanuc_yellow"/></visual>
-    <collision><origin xyz="0 -0.25 0.54" rpy="0 0 0"/><geometry><box size="0.31 0.17 1.21"/></geometry></collision>
-    <collision><origin xyz="0 -0.25 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.185" length="0.17"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/visual/j2.dae"/></geometry><material name="fanuc_yellow"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J2_link-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J2_link-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J2_link-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J2_link-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J2_link-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J2_link-5.obj"/></geometry></collision>
   </link>
   <link name="link_3">
-    <visual><origin xyz="0 0 0.1" rpy="0 0 0"/><geometry><box size="0.45 0.45 0.45"/></geometry><material name="fanuc_yellow"/></visual>
-    <visual><origin xyz="-0.25 0 0.225" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.15" length="0.4"/></geometry><material name="dark_grey"/></visual>
-    <collision><origin xyz="0 0 0.1" rpy="0 0 0"/><geometry><box size="0.46 0.46 0.46"/></geometry></collision>
-    <collision><origin xyz="-0.25 0 0.225" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.155" length="0.41"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/visual/j3.dae"/></geometry><material name="fanuc_yellow"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J3_link-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J3_link-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J3_link-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J3_link-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J3_link-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J3_link-5.obj"/></geometry></collision>
   </link>
   <link name="link_4">
-    <visual><origin xyz="0.55 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.14" length="0.9"/></geometry><material name="fanuc_yellow"/></visual>
-    <visual><origin xyz="1.16 0.155 0" rpy="0 0 0"/><geometry><box size="0.32 0.05 0.22"/></geometry><material name="fanuc_yellow"/></visual>
-    <visual><origin xyz="1.16 -0.155 0" rpy="0 0 0"/><geometry><box size="0.32 0.05 0.22"/></geometry><material name="fanuc_yellow"/></visual>
-    <collision><origin xyz="0.55 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.145" length="0.91"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/visual/j4.dae"/></geometry><material name="fanuc_yellow"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J4_link-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J4_link-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J4_link-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J4_link-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J4_link-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J4_link-5.obj"/></geometry></collision>
   </link>
   <link name="link_5">
-    <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.24"/></geometry><material name="fanuc_yellow"/></visual>
-    <visual><origin xyz="0.1025 0 0" rpy="0 0 0"/><geometry><box size="0.165 0.18 0.18"/></geometry><material name="fanuc_yellow"/></visual>
-    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.105" length="0.25"/></geometry></collision>
-    <collision><origin xyz="0.1025 0 0" rpy="0 0 0"/><geometry><box size="0.175 0.19 0.19"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/visual/j5.dae"/></geometry><material name="fanuc_yellow"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J5_link-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J5_link-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J5_link-2.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J5_link-3.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J5_link-4.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J5_link-5.obj"/></geometry></collision>
   </link>
   <link name="link_6">
-    <visual><origin xyz="-0.015 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.1" length="0.03"/></geometry><material name="silver"/></visual>
-    <collision><origin xyz="-0.015 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.105" length="0.04"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/visual/j6.dae"/></geometry><material name="dark_grey"/></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J6_link-0.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J6_link-1.obj"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/collision/J6_link-2.obj"/></geometry></collision>
   </link>
   <link name="tool0"/>
   <joint name="joint_1" type="revolute">

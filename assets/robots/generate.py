@@ -28,15 +28,37 @@ def geom(shape, grow=0.0):
     if kind == "sph":
         return '<sphere radius="%s"/>' % f(round(shape[1] + grow/2, 6))
 
-def urdf(name, body_mat, links, joints, tool_rpy):
+def mesh_links(r):
+    """Link geometry from real meshes: the vendor's visual mesh drawn in the link's
+    material, the convex pieces that assets/robots/fit.sh fitted to it for collision."""
+    m = r["meshes"]
+    fit = json.load(open(os.path.join(OUT, r["name"], "collision", "fit.json")))
+    pieces = {l["link"]: l["files"] for l in fit["links"]}
+    out = []
+    for lname, (visual, source_link, mat) in m.items():
+        out.append((lname, "%s/visual/%s" % (r["name"], visual), ["%s/collision/%s" % (r["name"], f) for f in pieces[source_link]], mat))
+    return out
+
+def urdf(name, body_mat, links, joints, tool_rpy, meshes=None):
     mats = {body_mat[0]: body_mat[1], GREY[0]: GREY[1], SILVER[0]: SILVER[1]}
-    o = ['<?xml version="1.0"?>',
-         '<!-- %s: kinematics from the published OPW parameter set; link geometry is the' % name,
-         '     takt project\'s own primitive approximation (boxes, cylinders, spheres). -->',
-         '<robot name="%s">' % name]
+    if meshes:
+        note = ['<!-- %s: kinematics from the published OPW parameter set; link geometry from the' % name,
+                '     vendor\'s real meshes (see %s/SOURCES.md): visual meshes as published,' % name,
+                '     collision = convex pieces fitted to them by takt fit-collision (assets/robots/fit.sh). -->']
+    else:
+        note = ['<!-- %s: kinematics from the published OPW parameter set; link geometry is the' % name,
+                '     takt project\'s own primitive approximation (boxes, cylinders, spheres). -->']
+    o = ['<?xml version="1.0"?>'] + note + ['<robot name="%s">' % name]
     for m, c in mats.items():
         o.append('  <material name="%s"><color rgba="%s"/></material>' % (m, v3(c)))
-    for lname, prims in links:
+    for lname, visual, pieces, mat in (meshes or []):
+        m = body_mat[0] if mat is None else mat[0]
+        o.append('  <link name="%s">' % lname)
+        o.append('    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="%s"/></geometry><material name="%s"/></visual>' % (visual, m))
+        for piece in pieces:
+            o.append('    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="%s"/></geometry></collision>' % piece)
+        o.append('  </link>')
+    for lname, prims in ([] if meshes else links):
         o.append('  <link name="%s">' % lname)
         for (shape, xyz, rpy, mat, *_tag) in prims:
             m = body_mat[0] if mat is None else mat[0]
@@ -95,6 +117,11 @@ robots.append(dict(
             ((0, 0, 0.225), (-1, 0, 0), -360, 360, 180),
             ((1.280, 0, 0), (0, -1, 0), -125, 125, 180),
             ((0.215, 0, 0), (-1, 0, 0), -360, 360, 260)],
+    meshes={"base_link": ("base.dae", "base_link", GREY), "link_1": ("j1.dae", "J1_link", None),
+            "link_2": ("j2.dae", "J2_link", None), "link_3": ("j3.dae", "J3_link", None),
+            "link_4": ("j4.dae", "J4_link", None), "link_5": ("j5.dae", "J5_link", None),
+            "link_6": ("j6.dae", "J6_link", GREY)},
+    geometry="real: FANUC's own meshes (fanuc_description, Apache-2.0); collision = convex pieces fitted to them, every mesh vertex inside",
     tool_rpy=(PI, -PI/2, 0),
     opw=dict(a1=312, a2=-225, b=0, c1=670, c2=1075, c3=1280, c4=215,
              offsets=[0, 0, -90, 0, 0, 180], signs=[1, 1, -1, -1, -1, -1]),
@@ -126,6 +153,11 @@ robots.append(dict(
             ((0.258, 0, 0.135), (1, 0, 0), -200, 200, 360),
             ((0.497, 0, 0), (0, 1, 0), -120, 120, 360),
             ((0.085, 0, 0), (1, 0, 0), -400, 400, 450)],
+    meshes={"base_link": ("base_link.dae", "base_link", GREY), "link_1": ("link_1.dae", "link_1", None),
+            "link_2": ("link_2.dae", "link_2", None), "link_3": ("link_3.dae", "link_3", None),
+            "link_4": ("link_4.dae", "link_4", None), "link_5": ("link_5.dae", "link_5", None),
+            "link_6": ("link_6.dae", "link_6", GREY)},
+    geometry="real: ROS-Industrial abb_irb2400_support meshes (Apache-2.0); collision = convex pieces fitted to them, every mesh vertex inside",
     tool_rpy=(0, PI/2, 0),
     opw=dict(a1=100, a2=-135, b=0, c1=615, c2=705, c3=755, c4=85,
              offsets=[0, 0, -90, 0, 0, 0], signs=[1, 1, 1, 1, 1, 1]),
@@ -154,6 +186,7 @@ robots.append(dict(
             ((0, 0, 0.035), (-1, 0, 0), -185, 185, 381),
             ((0.365, 0, 0), (0, 1, 0), -120, 120, 388),
             ((0.080, 0, 0), (-1, 0, 0), -350, 350, 615)],
+    geometry="approximate: takt's own boxes and cylinders (no real mesh available), grown 5 mm for collision",
     tool_rpy=(0, PI/2, 0),
     opw=dict(a1=25, a2=-35, b=0, c1=400, c2=315, c3=365, c4=80,
              offsets=[0, -90, 0, 0, 0, 0], signs=[-1, 1, 1, -1, 1, -1]),
@@ -165,13 +198,16 @@ LIMITS_SOURCE = ("assumed: acceleration 2 × the data sheet's joint speed per se
 
 for r in robots:
     with open(os.path.join(OUT, r["name"] + ".urdf"), "w") as fh:
-        fh.write(urdf(r["name"], r["mat"], r["links"], r["joints"], r["tool_rpy"]))
+        fh.write(urdf(r["name"], r["mat"], r["links"], r["joints"], r["tool_rpy"], mesh_links(r) if "meshes" in r else None))
     d = {"format": "takt-robot/1", "name": r["name"], "display_name": r["display"],
          "vendor": r["vendor"], "urdf": r["name"] + ".urdf", "tip": "tool0",
          "payload_kg": r["payload"], "reach_mm": r["reach"], "opw": r["opw"],
          "accel": [2 * j[4] for j in r["joints"]],
          "jerk": [20 * j[4] for j in r["joints"]],
          "limits_source": LIMITS_SOURCE, "color": r["color"]}
+    if "meshes" in r:
+        d["collision_meshes"] = "convex"
+    d["geometry_source"] = r["geometry"]
     # compact arrays, one key per line
     txt = json.dumps(d, indent=2, ensure_ascii=False)
     import re

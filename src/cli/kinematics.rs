@@ -92,6 +92,8 @@ pub fn robots(json: bool) -> Result<(), CliError> {
                     "max_accel_deg_s2": m.max_accelerations().map(|x| tidy(x.to_degrees())),
                     "max_jerk_deg_s3": m.max_jerks().map(|x| tidy(x.to_degrees())),
                     "limits_source": m.limits_source,
+                    "geometry_source": m.geometry_source,
+                    "collision_pieces": m.links.iter().map(|l| l.collision.len()).sum::<usize>(),
                 })
             })
             .collect();
@@ -102,6 +104,12 @@ pub fn robots(json: bool) -> Result<(), CliError> {
     for m in &models {
         let ranges: Vec<String> = m.joints.iter().map(|j| format!("{:.0}..{:.0}", j.lower.to_degrees(), j.upper.to_degrees())).collect();
         out(&format!("{:<22} {:<24} {:>6} kg {:>6} mm  {}", m.name, m.display_name, m.payload_kg, m.reach_mm, ranges.join(" ")));
+    }
+    out("");
+    out("Link geometry (drawing and collision):");
+    for m in &models {
+        let pieces: usize = m.links.iter().map(|l| l.collision.len()).sum();
+        out(&format!("  {:<22} {} ({pieces} collision pieces)", m.name, m.geometry_source));
     }
     out("");
     out("Acceleration and jerk limits (they set every cycle time):");

@@ -32,7 +32,7 @@ pub mod controller;
 pub mod csv;
 pub mod fanuc_config;
 pub mod fanuc_ls;
-mod files;
+pub mod files;
 pub mod interlocks;
 pub mod kuka_krl;
 mod names;

@@ -132,11 +132,15 @@ pub struct Layers {
     pub obstacles: bool,
     /// The roadmap, when one is given.
     pub roadmap: bool,
+    /// Robots in their description's colours (FANUC yellow, ABB orange), with the base
+    /// and the gun in the robot's palette colour (the colour of its tour); otherwise the
+    /// whole robot in its palette colour.
+    pub vendor_colors: bool,
 }
 
 impl Default for Layers {
     fn default() -> Self {
-        Layers { grid: true, targets: true, tours: true, vias: true, obstacles: true, roadmap: true }
+        Layers { grid: true, targets: true, tours: true, vias: true, obstacles: true, roadmap: true, vendor_colors: true }
     }
 }
 
@@ -322,7 +326,8 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
 
     for (i, robot) in cell.robots.iter().enumerate() {
         let q = input.poses.and_then(|p| p.get(i)).copied().unwrap_or(robot.home);
-        add_robot(&mut scene, robot, i, &q, input.selection == Some(Selection::Robot(i)), input.hover == Some(Selection::Robot(i)));
+        let look = RobotLook { selected: input.selection == Some(Selection::Robot(i)), hover: input.hover == Some(Selection::Robot(i)), vendor_colors: input.layers.vendor_colors };
+        add_robot(&mut scene, robot, i, &q, look);
     }
     if input.layers.obstacles {
         for (i, o) in cell.obstacles.iter().enumerate() {
@@ -366,23 +371,39 @@ fn target_owners(input: &SceneInput<'_>) -> HashMap<String, usize> {
     owners
 }
 
-fn add_robot(scene: &mut Scene, robot: &CellRobot, index: usize, q: &Joints, selected: bool, hover: bool) {
+/// How one robot is drawn.
+#[derive(Clone, Copy)]
+struct RobotLook {
+    selected: bool,
+    hover: bool,
+    vendor_colors: bool,
+}
+
+fn add_robot(scene: &mut Scene, robot: &CellRobot, index: usize, q: &Joints, look: RobotLook) {
     let model = &robot.model;
     let frames = model.link_frames(q);
-    let base_color = palette::robot_color(index);
-    let body = if selected {
-        palette::shade(base_color, 1.45)
-    } else if hover {
-        palette::shade(base_color, 1.2)
-    } else {
-        base_color
+    let highlight = |c: [f32; 3]| {
+        if look.selected {
+            palette::shade(c, 1.45)
+        } else if look.hover {
+            palette::shade(c, 1.2)
+        } else {
+            c
+        }
     };
+    let body = highlight(palette::robot_color(index));
     for (li, (link, frame)) in model.links.iter().zip(&frames).enumerate() {
         let world = robot.base.mul(frame);
         let geometry = if link.visual.is_empty() { &link.collision } else { &link.visual };
-        // The base link and the joints' housings read darker, like a real arm's base.
-        let color = if li == 0 { palette::shade(body, 0.45) } else { body };
         for g in geometry {
+            // The base link reads darker in the palette look, like a real arm's base; in
+            // the vendor look it carries the palette colour that ties robot and tour.
+            let color = match (look.vendor_colors, g.color) {
+                (true, Some(c)) if li > 0 => highlight([c[0], c[1], c[2]]),
+                (true, _) => body,
+                (false, _) if li == 0 => palette::shade(body, 0.45),
+                (false, _) => body,
+            };
             add_shape(scene, &world.mul(&g.origin), &g.shape, rgba(color, 1.0));
         }
     }

@@ -1,9 +1,11 @@
 //! Built-in robot models, embedded in the binary from `assets/robots/`.
 //!
-//! Each is a URDF with primitive link geometry plus a robot file with its OPW
-//! parameters and accelerations. Models are built once, on first use, and shared.
+//! Each is a URDF plus a robot file with its OPW parameters and accelerations; the
+//! URDF's mesh files (real visual meshes, fitted convex collision pieces) live in
+//! `assets/robots/<model>/` and are embedded by `build.rs`. Models are built once, on first use, and shared.
 
 use super::spec::RobotSpec;
+use super::urdf::MeshFiles;
 use super::{RobotError, RobotModel};
 use std::collections::HashMap;
 use std::path::Path;
@@ -25,6 +27,8 @@ macro_rules! builtin {
     };
 }
 
+include!(concat!(env!("OUT_DIR"), "/builtin_files.rs"));
+
 const BUILTINS: &[Builtin] = &[builtin!("fanuc-r2000ic-165f"), builtin!("abb-irb2400-10"), builtin!("kuka-kr6-r700-sixx")];
 
 /// Names of the built-in models, in catalog order.
@@ -44,7 +48,7 @@ pub fn builtin(name: &str) -> Result<Option<Arc<RobotModel>>, RobotError> {
     let origin = Path::new("<built-in>").join(format!("{}.robot.json", b.name));
     let spec = RobotSpec::parse(b.spec, &origin)?;
     let urdf_origin = Path::new("<built-in>").join(&spec.urdf);
-    let model = Arc::new(spec.build_from_urdf_text(b.urdf, &urdf_origin, Path::new("."))?);
+    let model = Arc::new(spec.build_from_urdf_text(b.urdf, &urdf_origin, MeshFiles::Embedded(BUILTIN_FILES))?);
     cache.lock().unwrap_or_else(|e| e.into_inner()).insert(b.name, model.clone());
     Ok(Some(model))
 }

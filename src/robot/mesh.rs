@@ -16,14 +16,18 @@ impl TriMesh {
     /// Loads every mesh of a file, merged into one, scaled by `scale` per axis.
     /// The format follows the extension (`.stl`, `.dae`, `.obj`).
     pub fn load(path: &Path, scale: [f64; 3]) -> Result<TriMesh, RobotError> {
-        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-        if !matches!(ext.as_str(), "stl" | "dae" | "obj") {
-            return Err(RobotError::Mesh { path: path.to_path_buf(), message: format!("unsupported mesh format '.{ext}' (STL, COLLADA .dae and OBJ are supported)") });
-        }
+        check_extension(path)?;
         let bytes = std::fs::read(path).map_err(|source| RobotError::Io { path: path.to_path_buf(), source })?;
+        TriMesh::from_bytes(&bytes, path, scale)
+    }
+
+    /// Reads a mesh file already in memory (built-in models); `path` gives the format by
+    /// its extension and names the file in messages.
+    pub fn from_bytes(bytes: &[u8], path: &Path, scale: [f64; 3]) -> Result<TriMesh, RobotError> {
+        check_extension(path)?;
         let loader = mesh_loader::Loader::default();
         // mesh-loader can panic on some malformed inputs; a bad file must be an error.
-        let scene = std::panic::catch_unwind(|| loader.load_from_slice(&bytes, path))
+        let scene = std::panic::catch_unwind(|| loader.load_from_slice(bytes, path))
             .map_err(|_| RobotError::Mesh { path: path.to_path_buf(), message: "malformed mesh file".into() })?
             .map_err(|e| RobotError::Mesh { path: path.to_path_buf(), message: e.to_string() })?;
         let mut mesh = TriMesh::default();
@@ -55,5 +59,15 @@ impl TriMesh {
             }
         }
         (lo, hi)
+    }
+}
+
+/// Refuses formats mesh-loader does not read, by extension.
+fn check_extension(path: &Path) -> Result<(), RobotError> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    if matches!(ext.as_str(), "stl" | "dae" | "obj") {
+        Ok(())
+    } else {
+        Err(RobotError::Mesh { path: path.to_path_buf(), message: format!("unsupported mesh format '.{ext}' (STL, COLLADA .dae and OBJ are supported)") })
     }
 }

@@ -6,6 +6,8 @@
 //! (a built-in name, a robot file or a URDF), [`spec::RobotSpec`] (the robot file).
 
 pub mod catalog;
+pub mod collision;
+pub mod convex_fit;
 pub mod error;
 pub mod fit;
 pub mod ik;
@@ -13,6 +15,7 @@ pub mod mesh;
 pub mod spec;
 pub mod urdf;
 
+pub use collision::CollisionMeshes;
 pub use error::RobotError;
 pub use ik::{OpwParameters, OpwSolver};
 pub use mesh::TriMesh;
@@ -138,6 +141,10 @@ pub struct RobotModel {
     pub payload_kg: f64,
     /// Rated reach in millimetres; 0 when unknown.
     pub reach_mm: f64,
+    /// The links whose collision meshes were fitted on load, with what the fit costs.
+    pub collision_fit: Vec<collision::LinkCollisionReport>,
+    /// Where the link geometry comes from and how exact it is, for people.
+    pub geometry_source: String,
 }
 
 impl RobotModel {

@@ -13,7 +13,9 @@
 //! without `jerk`, [`super::DEFAULT_JERK_FACTOR`] × its acceleration per second. Either
 //! default is an assumption and [`RobotModel::limits_source`] says so.
 
-use super::urdf::{parse_urdf, UrdfOptions};
+use super::collision::{fit_links, CollisionMeshes};
+use super::convex_fit::FitOptions;
+use super::urdf::{parse_urdf, MeshFiles, UrdfOptions};
 use super::{fit, JointInfo, OpwParameters, OpwSolver, RobotError, RobotModel};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -119,12 +121,21 @@ pub struct RobotSpec {
     /// Display colour, linear RGB in 0..1.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<[f32; 3]>,
+    /// How the URDF's collision meshes become the collision model: `fit` (default, a
+    /// conservative convex fit of each link's meshes) or `convex` (each mesh already is
+    /// one convex piece).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collision_meshes: Option<CollisionMeshes>,
+    /// Where the link geometry comes from and how exact it is, for people (shown by
+    /// `takt robots`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry_source: Option<String>,
 }
 
 impl RobotSpec {
     /// A spec that is just a URDF (everything else defaulted or extracted).
     pub fn for_urdf(urdf: &str) -> Self {
-        RobotSpec { format: None, name: None, display_name: None, vendor: None, urdf: urdf.into(), tip: None, opw: None, accel: None, jerk: None, limits_source: None, payload_kg: None, reach_mm: None, color: None }
+        RobotSpec { format: None, name: None, display_name: None, vendor: None, urdf: urdf.into(), tip: None, opw: None, accel: None, jerk: None, limits_source: None, payload_kg: None, reach_mm: None, color: None, collision_meshes: None, geometry_source: None }
     }
 
     /// Reads a robot file.
@@ -153,13 +164,25 @@ impl RobotSpec {
         let urdf_path = base_dir.join(&self.urdf);
         let text = std::fs::read_to_string(&urdf_path).map_err(|source| RobotError::Io { path: urdf_path.clone(), source })?;
         let mesh_dir = urdf_path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
-        self.build_from_urdf_text(&text, &urdf_path, &mesh_dir)
+        self.build_from_urdf_text(&text, &urdf_path, MeshFiles::Dir(&mesh_dir))
     }
 
-    /// Builds the model from URDF text already in memory (built-in models).
-    pub fn build_from_urdf_text(&self, text: &str, urdf_path: &Path, mesh_dir: &Path) -> Result<RobotModel, RobotError> {
+    /// Builds the model from URDF text already in memory (built-in models), its meshes
+    /// read from `meshes`.
+    pub fn build_from_urdf_text(&self, text: &str, urdf_path: &Path, meshes: MeshFiles<'_>) -> Result<RobotModel, RobotError> {
         let file_err = |message: String| RobotError::RobotFile { path: urdf_path.to_path_buf(), message };
-        let chain = parse_urdf(text, urdf_path, mesh_dir, &UrdfOptions { tip: self.tip.clone(), load_meshes: true })?;
+        let mut chain = parse_urdf(text, urdf_path, meshes, &UrdfOptions { tip: self.tip.clone(), load_meshes: true })?;
+        let collision_fit = match self.collision_meshes.unwrap_or_default() {
+            CollisionMeshes::Fit => fit_links(&mut chain.links, &FitOptions::default()).map_err(|message| RobotError::Chain { path: urdf_path.to_path_buf(), message: format!("collision fit: {message}") })?,
+            CollisionMeshes::Convex => Vec::new(),
+        };
+        let geometry_source = self.geometry_source.clone().unwrap_or_else(|| {
+            if collision_fit.is_empty() {
+                "as the URDF gives it".into()
+            } else {
+                "collision: a conservative convex fit of the URDF's collision meshes".into()
+            }
+        });
         let positive = |name: &str, v: Option<[f64; 6]>, unit: &str| -> Result<Option<[f64; 6]>, RobotError> {
             match v {
                 Some(a) => match (0..6).find(|&i| !(a[i].is_finite() && a[i] > 0.0 && a[i] < 1e9)) {
@@ -209,6 +232,8 @@ impl RobotSpec {
             color: self.color.unwrap_or([0.8, 0.8, 0.8]),
             payload_kg: self.payload_kg.unwrap_or(0.0),
             reach_mm: self.reach_mm.unwrap_or(0.0),
+            collision_fit,
+            geometry_source,
         };
         if self.opw.is_some() {
             fit::check_opw_matches_chain(&model, urdf_path)?;

@@ -41,11 +41,50 @@ pub struct UrdfOptions {
 /// Reads a URDF file.
 pub fn load_urdf(path: &Path, options: &UrdfOptions) -> Result<UrdfChain, RobotError> {
     let text = std::fs::read_to_string(path).map_err(|source| RobotError::Io { path: path.to_path_buf(), source })?;
-    parse_urdf(&text, path, path.parent().unwrap_or(Path::new(".")), options)
+    parse_urdf(&text, path, MeshFiles::Dir(path.parent().unwrap_or(Path::new("."))), options)
 }
 
-/// Parses URDF text; `origin` names it in messages and `mesh_dir` resolves mesh paths.
-pub fn parse_urdf(text: &str, origin: &Path, mesh_dir: &Path, options: &UrdfOptions) -> Result<UrdfChain, RobotError> {
+/// Where a URDF's mesh files are read from.
+#[derive(Clone, Copy, Debug)]
+pub enum MeshFiles<'a> {
+    /// Paths relative to this folder (a URDF on disk).
+    Dir(&'a Path),
+    /// Files embedded in the binary, by their path relative to the URDF with `/`
+    /// separators (the built-in models).
+    Embedded(&'a [(&'a str, &'a [u8])]),
+}
+
+impl MeshFiles<'_> {
+    /// The path a mesh reference names, for messages and the cache.
+    fn path(&self, rel: &str) -> PathBuf {
+        match self {
+            MeshFiles::Dir(dir) => dir.join(rel),
+            MeshFiles::Embedded(_) => Path::new("<built-in>").join(rel),
+        }
+    }
+
+    /// Whether the file exists.
+    fn exists(&self, rel: &str) -> bool {
+        match self {
+            MeshFiles::Dir(dir) => dir.join(rel).is_file(),
+            MeshFiles::Embedded(files) => files.iter().any(|(name, _)| *name == rel),
+        }
+    }
+
+    /// Reads and parses the mesh.
+    fn load(&self, rel: &str, scale: [f64; 3]) -> Result<TriMesh, RobotError> {
+        match self {
+            MeshFiles::Dir(dir) => TriMesh::load(&dir.join(rel), scale),
+            MeshFiles::Embedded(files) => {
+                let bytes = files.iter().find(|(name, _)| *name == rel).map(|(_, b)| *b).unwrap_or_default();
+                TriMesh::from_bytes(bytes, &self.path(rel), scale)
+            }
+        }
+    }
+}
+
+/// Parses URDF text; `origin` names it in messages and `meshes` resolves mesh paths.
+pub fn parse_urdf(text: &str, origin: &Path, meshes: MeshFiles<'_>, options: &UrdfOptions) -> Result<UrdfChain, RobotError> {
     let chain_err = |message: String| RobotError::Chain { path: origin.to_path_buf(), message };
     // The XML parser recurses per nesting level: a deep file would overflow the stack,
     // which no catch_unwind survives, so depth is bounded before parsing.
@@ -191,12 +230,12 @@ pub fn parse_urdf(text: &str, origin: &Path, mesh_dir: &Path, options: &UrdfOpti
                 let name = v.material.as_ref()?.name.as_str();
                 robot.materials.iter().find(|m| m.name == name)?.color.as_ref().map(|c| c.rgba.0.map(|x| x as f32))
             });
-            if let Some(shape) = shape_of(&v.geometry, &l.name, origin, mesh_dir, options, &mut mesh_cache)? {
+            if let Some(shape) = shape_of(&v.geometry, &l.name, origin, meshes, options, &mut mesh_cache)? {
                 links[owner].visual.push(LinkGeometry { origin: offset.mul(&Pose::from_urdf(v.origin.xyz.0, v.origin.rpy.0)), shape, color });
             }
         }
         for c in &l.collision {
-            if let Some(shape) = shape_of(&c.geometry, &l.name, origin, mesh_dir, options, &mut mesh_cache)? {
+            if let Some(shape) = shape_of(&c.geometry, &l.name, origin, meshes, options, &mut mesh_cache)? {
                 links[owner].collision.push(LinkGeometry { origin: offset.mul(&Pose::from_urdf(c.origin.xyz.0, c.origin.rpy.0)), shape, color: None });
             }
         }
@@ -291,7 +330,7 @@ fn shape_of(
     g: &urdf_rs::Geometry,
     link: &str,
     urdf: &Path,
-    mesh_dir: &Path,
+    meshes: MeshFiles<'_>,
     options: &UrdfOptions,
     cache: &mut HashMap<PathBuf, Arc<TriMesh>>,
 ) -> Result<Option<Shape>, RobotError> {
@@ -310,8 +349,8 @@ fn shape_of(
         urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: positive("sphere radius", *radius)? },
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let rel = strip_package(filename);
-            let path = mesh_dir.join(rel);
-            if !path.is_file() {
+            let path = meshes.path(rel);
+            if !meshes.exists(rel) {
                 return Err(RobotError::MissingMesh { urdf: urdf.to_path_buf(), link: link.to_string(), mesh: path });
             }
             if !options.load_meshes {
@@ -323,7 +362,7 @@ fn shape_of(
                     return Ok(Some(Shape::Mesh(m.clone())));
                 }
             }
-            let mesh = Arc::new(TriMesh::load(&path, scale)?);
+            let mesh = Arc::new(meshes.load(rel, scale)?);
             if scale == [1.0; 3] {
                 cache.insert(path, mesh.clone());
             }
