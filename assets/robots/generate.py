@@ -32,11 +32,11 @@ def mesh_links(r):
     """Link geometry from real meshes: the vendor's visual mesh drawn in the link's
     material, the convex pieces that assets/robots/fit.sh fitted to it for collision."""
     m = r["meshes"]
-    fit = json.load(open(os.path.join(OUT, r["name"], "collision", "fit.json")))
-    pieces = {l["link"]: l["files"] for l in fit["links"]}
+    fit = json.load(open(os.path.join(OUT, r["name"], "fit.json")))
+    pieces = {l["link"]: l["boxes"] for l in fit["links"]}
     out = []
-    for lname, (visual, source_link, mat) in m.items():
-        out.append((lname, "%s/visual/%s" % (r["name"], visual), ["%s/collision/%s" % (r["name"], f) for f in pieces[source_link]], mat))
+    for lname, (visual, source_link, mat, *offset) in m.items():
+        out.append((lname, "%s/visual/%s" % (r["name"], visual), pieces[source_link], mat, offset[0] if offset else Z))
     return out
 
 def urdf(name, body_mat, links, joints, tool_rpy, meshes=None):
@@ -44,19 +44,22 @@ def urdf(name, body_mat, links, joints, tool_rpy, meshes=None):
     if meshes:
         note = ['<!-- %s: kinematics from the published OPW parameter set; link geometry from the' % name,
                 '     vendor\'s real meshes (see %s/SOURCES.md): visual meshes as published,' % name,
-                '     collision = convex pieces fitted to them by takt fit-collision (assets/robots/fit.sh). -->']
+                '     collision = boxes fitted around them by takt fit-collision (assets/robots/fit.sh). -->']
     else:
         note = ['<!-- %s: kinematics from the published OPW parameter set; link geometry is the' % name,
                 '     takt project\'s own primitive approximation (boxes, cylinders, spheres). -->']
     o = ['<?xml version="1.0"?>'] + note + ['<robot name="%s">' % name]
     for m, c in mats.items():
         o.append('  <material name="%s"><color rgba="%s"/></material>' % (m, v3(c)))
-    for lname, visual, pieces, mat in (meshes or []):
+    for lname, visual, pieces, mat, offset in (meshes or []):
         m = body_mat[0] if mat is None else mat[0]
+        org = '<origin xyz="%s" rpy="0 0 0"/>' % v3(offset)
         o.append('  <link name="%s">' % lname)
-        o.append('    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="%s"/></geometry><material name="%s"/></visual>' % (visual, m))
-        for piece in pieces:
-            o.append('    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="%s"/></geometry></collision>' % piece)
+        o.append('    <visual>%s<geometry><mesh filename="%s"/></geometry><material name="%s"/></visual>' % (org, visual, m))
+        for b in pieces:
+            xyz = [b["xyz"][i] + offset[i] for i in range(3)]
+            o.append('    <collision><origin xyz="%s" rpy="%s"/><geometry><box size="%s"/></geometry></collision>' % (
+                " ".join(repr(x) for x in xyz), " ".join(repr(x) for x in b["rpy"]), " ".join(repr(x) for x in b["size"])))
         o.append('  </link>')
     for lname, prims in ([] if meshes else links):
         o.append('  <link name="%s">' % lname)
@@ -120,8 +123,9 @@ robots.append(dict(
     meshes={"base_link": ("base.dae", "base_link", GREY), "link_1": ("j1.dae", "J1_link", None),
             "link_2": ("j2.dae", "J2_link", None), "link_3": ("j3.dae", "J3_link", None),
             "link_4": ("j4.dae", "J4_link", None), "link_5": ("j5.dae", "J5_link", None),
-            "link_6": ("j6.dae", "J6_link", GREY)},
-    geometry="real: FANUC's own meshes (fanuc_description, Apache-2.0); collision = convex pieces fitted to them, every mesh vertex inside",
+            # FANUC's J6_link frame is at the wrist centre, takt's link_6 at the flange.
+            "link_6": ("j6.dae", "J6_link", GREY, (-0.215, 0, 0))},
+    geometry="real: FANUC's own meshes (fanuc_description, Apache-2.0); collision = boxes fitted around them, every mesh vertex inside",
     tool_rpy=(PI, -PI/2, 0),
     opw=dict(a1=312, a2=-225, b=0, c1=670, c2=1075, c3=1280, c4=215,
              offsets=[0, 0, -90, 0, 0, 180], signs=[1, 1, -1, -1, -1, -1]),
@@ -157,7 +161,7 @@ robots.append(dict(
             "link_2": ("link_2.dae", "link_2", None), "link_3": ("link_3.dae", "link_3", None),
             "link_4": ("link_4.dae", "link_4", None), "link_5": ("link_5.dae", "link_5", None),
             "link_6": ("link_6.dae", "link_6", GREY)},
-    geometry="real: ROS-Industrial abb_irb2400_support meshes (Apache-2.0); collision = convex pieces fitted to them, every mesh vertex inside",
+    geometry="real: ROS-Industrial abb_irb2400_support meshes (Apache-2.0); collision = boxes fitted around them, every mesh vertex inside",
     tool_rpy=(0, PI/2, 0),
     opw=dict(a1=100, a2=-135, b=0, c1=615, c2=705, c3=755, c4=85,
              offsets=[0, 0, -90, 0, 0, 0], signs=[1, 1, 1, 1, 1, 1]),
@@ -205,8 +209,6 @@ for r in robots:
          "accel": [2 * j[4] for j in r["joints"]],
          "jerk": [20 * j[4] for j in r["joints"]],
          "limits_source": LIMITS_SOURCE, "color": r["color"]}
-    if "meshes" in r:
-        d["collision_meshes"] = "convex"
     d["geometry_source"] = r["geometry"]
     # compact arrays, one key per line
     txt = json.dumps(d, indent=2, ensure_ascii=False)

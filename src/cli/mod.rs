@@ -101,21 +101,26 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Fits convex collision pieces to a URDF's collision meshes (each link's mesh inside
-    /// the union of its pieces), writes them as OBJ files and fit.json, prints the table.
+    /// Fits collision boxes to a URDF's collision meshes (each link's mesh inside the
+    /// union of its boxes), writes them to fit.json and prints the table.
     FitCollision {
         /// A URDF or a robot file (*.json) whose URDF has mesh collision geometry.
         robot: PathBuf,
         /// The output folder (created; files of the same names are replaced).
         #[arg(long)]
         out: PathBuf,
-        /// The most convex pieces per link (1 = one hull per link).
-        #[arg(long, default_value_t = 6)]
-        max_pieces: usize,
+        /// Boxes for the whole robot (at least one per link, at most 8 per link); more is
+        /// tighter and slower to check.
+        #[arg(long, default_value_t = crate::robot::collision::DEFAULT_BOX_BUDGET)]
+        boxes: usize,
         /// Fit the visual meshes (the real shape) instead of the collision meshes (often
         /// one convex hull per link upstream).
         #[arg(long)]
         from_visual: bool,
+        /// With --from-visual: also fit this link's collision mesh (parts the visual mesh
+        /// lacks); repeatable.
+        #[arg(long, value_name = "LINK")]
+        add_collision: Vec<String>,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -328,7 +333,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Ik { robot, pose, tool, json } => kinematics::ik(&robot, &pose, tool.as_deref(), json),
         Command::Fk { robot, joints, tool, json } => kinematics::fk(&robot, &joints, tool.as_deref(), json),
         Command::Robots { json } => kinematics::robots(json),
-        Command::FitCollision { robot, out, max_pieces, from_visual, json } => fit_cmd::run(&fit_cmd::FitArgs { robot: &robot, out: &out, max_pieces, from_visual, json }),
+        Command::FitCollision { robot, out, boxes, from_visual, add_collision, json } => fit_cmd::run(&fit_cmd::FitArgs { robot: &robot, out: &out, boxes, from_visual, add_collision: &add_collision, json }),
         Command::Validate { cell, json } => cell_cmd::validate(&cell, json),
         Command::Import { cell, csv, out } => cell_cmd::import(&cell, &csv, out.as_deref()),
         Command::Solve { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads, coordination } => {

@@ -1,9 +1,9 @@
 //! A model's collision geometry from its description: mesh collision geometry is
-//! replaced by a conservative convex fit ([`super::convex_fit`]) unless the description
-//! says its meshes already are convex pieces; primitives stay as they are.
+//! replaced by a conservative fit of oriented boxes ([`super::convex_fit`]) unless the
+//! description says its meshes already are convex pieces; primitives stay as they are.
 
-use super::convex_fit::{fit_link, ConvexPiece, FitOptions, LinkFit};
-use super::{Link, LinkGeometry, Shape, TriMesh};
+use super::convex_fit::{fit_link, FitBox, FitOptions, LinkFit};
+use super::{Link, LinkGeometry, Shape};
 use crate::geom::Pose;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -15,8 +15,8 @@ use std::sync::{Arc, Mutex, OnceLock};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CollisionMeshes {
-    /// Each link's meshes together get a conservative convex fit (default: real CAD
-    /// meshes, e.g. a ROS-Industrial support package).
+    /// Each link's meshes together get a conservative fit of oriented boxes (default:
+    /// real CAD meshes, e.g. a ROS-Industrial support package).
     #[default]
     Fit,
     /// Each mesh is one convex piece (already fitted, e.g. by `takt fit-collision`):
@@ -29,10 +29,8 @@ pub enum CollisionMeshes {
 pub struct LinkCollisionReport {
     /// Link name.
     pub link: String,
-    /// Convex pieces of the model.
+    /// Boxes of the model.
     pub pieces: usize,
-    /// Hull vertices of all pieces.
-    pub vertices: usize,
     /// The mesh's own volume (m³) when it is closed.
     pub mesh_volume: Option<f64>,
     /// The volume of one convex hull of the whole mesh (m³).
@@ -50,33 +48,63 @@ impl LinkCollisionReport {
     }
 }
 
-/// Replaces the mesh collision geometry of every link by its convex fit and reports
-/// each fitted link. Fits are remembered per process (the same meshes and options give
-/// the same pieces), so loading a model twice fits it once.
-pub fn fit_links(links: &mut [Link], options: &FitOptions) -> Result<Vec<LinkCollisionReport>, String> {
-    let mut reports = Vec::new();
-    for link in links.iter_mut() {
+/// Replaces the mesh collision geometry of every link by its box fit and reports each
+/// fitted link. The robot's `budget` of boxes goes where it removes the most empty
+/// space: every link starts with one box, and one more goes, again and again, to the
+/// link whose fit with one more box sheds the deepest layer (volume removed over the
+/// link's hull volume^⅔; up to `options.max_pieces` per link).
+/// Fits are remembered per process (the same meshes and options give the same boxes),
+/// so loading a model twice fits it once.
+pub fn fit_links(links: &mut [Link], options: &FitOptions, budget: usize) -> Result<Vec<LinkCollisionReport>, String> {
+    let mut jobs = Vec::new();
+    for (k, link) in links.iter_mut().enumerate() {
         let (meshes, kept): (Vec<LinkGeometry>, Vec<LinkGeometry>) = std::mem::take(&mut link.collision).into_iter().partition(|g| matches!(g.shape, Shape::Mesh(_)));
         link.collision = kept;
         if meshes.is_empty() {
             continue;
         }
         let (vertices, triangles) = merged_in_link_frame(&meshes);
-        let fit = remembered_fit(&vertices, &triangles, options).map_err(|e| format!("link '{}': {e}", link.name))?;
-        for piece in &fit.pieces {
-            link.collision.push(LinkGeometry { origin: Pose::IDENTITY, shape: Shape::Mesh(Arc::new(piece_mesh(piece))), color: None });
+        let fits = (1..=options.max_pieces.max(1))
+            .map(|m| remembered_fit(&vertices, &triangles, &FitOptions { max_pieces: m, ..*options }))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| format!("link '{}': {e}", link.name))?;
+        jobs.push((k, fits));
+    }
+    let mut count = vec![1usize; jobs.len()];
+    let mut used = jobs.len();
+    while used < budget {
+        let gain = |(j, fits): (usize, &Vec<Arc<LinkFit>>)| -> Option<(usize, f64)> {
+            let c = count[j];
+            // The volume removed over the link's area scale: the mean depth of empty
+            // space one more box takes off, so a wrist counts as much as an upper arm.
+            let area = fits[0].hull_volume.powf(2.0 / 3.0).max(1e-9);
+            (c < fits.len()).then(|| (j, (fits[c - 1].model_volume - fits[c].model_volume) / area))
+        };
+        let Some((j, g)) = jobs.iter().enumerate().filter_map(|(j, (_, f))| gain((j, f))).max_by(|a, b| a.1.total_cmp(&b.1)) else { break };
+        if g <= 0.0 {
+            break;
         }
-        reports.push(report(&link.name, &fit));
+        count[j] += 1;
+        used += 1;
+    }
+    let mut reports = Vec::new();
+    for ((k, fits), c) in jobs.iter().zip(count) {
+        let fit = &fits[c - 1];
+        links[*k].collision.extend(fit.pieces.iter().map(box_geometry));
+        reports.push(report(&links[*k].name, fit));
     }
     Ok(reports)
 }
+
+/// Boxes a robot's collision model gets by default: enough for the real arms to be
+/// tighter than their single hulls, few enough that checks stay fast.
+pub const DEFAULT_BOX_BUDGET: usize = 28;
 
 /// The report of a fit.
 pub fn report(link: &str, fit: &LinkFit) -> LinkCollisionReport {
     LinkCollisionReport {
         link: link.to_string(),
         pieces: fit.pieces.len(),
-        vertices: fit.pieces.iter().map(|p| p.vertices.len()).sum(),
         mesh_volume: fit.mesh_volume,
         hull_volume: fit.hull_volume,
         model_volume: fit.model_volume,
@@ -84,9 +112,9 @@ pub fn report(link: &str, fit: &LinkFit) -> LinkCollisionReport {
     }
 }
 
-/// A convex piece as a triangle mesh.
-pub fn piece_mesh(piece: &ConvexPiece) -> TriMesh {
-    TriMesh { vertices: piece.vertices.iter().map(|v| v.to_array()).collect(), triangles: piece.triangles.clone() }
+/// A fitted box as link geometry.
+pub fn box_geometry(b: &FitBox) -> LinkGeometry {
+    LinkGeometry { origin: Pose::new(b.axes, b.center), shape: Shape::Box { half_extents: b.half }, color: None }
 }
 
 /// All mesh entries of a link in one vertex/triangle list, in the link frame.

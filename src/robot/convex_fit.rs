@@ -1,20 +1,22 @@
-//! A conservative convex fit of a link's collision mesh: convex pieces whose union
-//! contains the whole mesh (every surface point, so every vertex, and for a closed mesh
-//! its whole volume), made by cutting the mesh with planes.
+//! A conservative fit of a link's collision mesh: oriented boxes whose union contains
+//! the whole mesh (every surface point, so every vertex, and for a closed mesh its whole
+//! volume), made by cutting the mesh with planes. Boxes, because the collision hot path
+//! tests boxes with its own GJK at a fraction of the cost of general convex hulls.
 //!
 //! Why it contains the mesh: a cut clips every triangle exactly at the plane, so each
 //! side keeps precisely the mesh surface in its half-space. The solid's part in a cell
 //! (an intersection of half-spaces) is bounded by that surface and by the cut faces,
-//! whose outlines lie on clipped triangle edges; a convex hull of the clipped vertices
-//! therefore holds the surface part, the cut faces and so the solid part. The pieces of
-//! different cells only meet on cut planes, so the model's volume is their sum.
+//! whose outlines lie on clipped triangle edges; any convex set holding the clipped
+//! vertices (here a box around them) therefore holds the surface part, the cut faces and
+//! so the solid part.
 //!
 //! The cuts are chosen greedily: every part tries planes across the link frame's axes
 //! and its own principal axes at evenly spaced offsets, and the cut that removes the
-//! most hull volume is made first, until a link has its most pieces or no cut removes a
-//! worthwhile share of the volume.
+//! most box volume is made first, until a link has its most pieces or no cut removes a
+//! worthwhile share of the volume. Each box takes the smallest of several orientations:
+//! the link frame's, the part's principal axes, and turns about each link axis.
 
-use glam::{DVec3, Vec3};
+use glam::{DMat3, DVec3, Vec3};
 
 /// How far the fit goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,35 +32,49 @@ pub struct FitOptions {
 
 impl Default for FitOptions {
     fn default() -> FitOptions {
-        FitOptions { max_pieces: 6, min_gain: 0.01, offsets: 15 }
+        FitOptions { max_pieces: 8, min_gain: 0.01, offsets: 15 }
     }
 }
 
-/// One convex piece: its hull (vertices, outward triangles) in the link frame, metres.
-#[derive(Clone, Debug)]
-pub struct ConvexPiece {
-    /// Hull vertices.
-    pub vertices: Vec<Vec3>,
-    /// Hull triangles, counter-clockwise seen from outside.
-    pub triangles: Vec<[u32; 3]>,
+/// One piece: an oriented box in the link frame, metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FitBox {
+    /// Centre.
+    pub center: DVec3,
+    /// Orientation: the box's axes are the columns.
+    pub axes: DMat3,
+    /// Half extents along the axes.
+    pub half: DVec3,
     /// Volume, m³.
     pub volume: f64,
 }
+
+impl FitBox {
+    /// How far `p` is outside the box (≤ 0 inside): the largest of the face distances.
+    pub fn outside(&self, p: Vec3) -> f64 {
+        let l = self.axes.transpose() * (p.as_dvec3() - self.center);
+        (l.abs() - self.half).max_element()
+    }
+}
+
+/// Smallest half extent of a box, metres (a flat part still gets a solid box).
+const MIN_HALF: f64 = 0.5e-3;
 
 /// The fit of one link and what it costs in volume.
 #[derive(Clone, Debug)]
 pub struct LinkFit {
     /// The pieces.
-    pub pieces: Vec<ConvexPiece>,
+    pub pieces: Vec<FitBox>,
     /// Volume of the mesh itself (m³), when it is closed (every edge shared by exactly
     /// two triangles); otherwise `None`.
     pub mesh_volume: Option<f64>,
-    /// Volume of the mesh's single convex hull, m³ (what one hull per link would cost).
+    /// Volume of the mesh's single convex hull, m³ (what one hull per link, the usual
+    /// upstream collision mesh, costs).
     pub hull_volume: f64,
     /// Volume of the pieces together, m³.
     pub model_volume: f64,
     /// The largest distance of a mesh vertex outside every piece, metres (0 when all
-    /// are inside; only rounding makes it positive).
+    /// are inside; only rounding could make it positive).
     pub worst_outside: f64,
 }
 
@@ -74,7 +90,7 @@ type Tri = [Vec3; 3];
 /// A part of the mesh in one cell and its hull.
 struct Part {
     tris: Vec<Tri>,
-    hull: ConvexPiece,
+    hull: FitBox,
     /// The best cut and the two sides it makes, found when the part was made.
     best: Option<(f64, Box<(Part, Part)>)>,
 }
@@ -88,13 +104,10 @@ pub fn fit_link(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions)
         return Err("a vertex is not finite".into());
     }
     let tris: Vec<Tri> = triangles.iter().map(|t| t.map(|i| vertices[i as usize])).collect();
-    let whole = hull_of(&tris).ok_or("the mesh is flat or has fewer than four points off one plane")?;
-    if !holds(&whole, &tris) {
-        return Err("the convex hull of the mesh could not be computed robustly".into());
-    }
-    let hull_volume = whole.volume;
-    let threshold = options.min_gain * hull_volume;
-    let mut parts = vec![make_part(tris, whole, options, threshold, true)];
+    let whole = box_of(&tris).ok_or("the mesh has no triangles")?;
+    let hull_volume = hull_volume(&tris).ok_or("the mesh is flat or has fewer than four points off one plane")?;
+    let threshold = options.min_gain * whole.volume;
+    let mut parts = vec![make_part(tris, whole, options, threshold, options.max_pieces > 1)];
     while parts.len() < options.max_pieces.max(1) {
         let Some((k, _)) = parts.iter().enumerate().filter_map(|(k, p)| p.best.as_ref().map(|b| (k, b.0))).max_by(|a, b| a.1.total_cmp(&b.1)) else { break };
         let part = parts.swap_remove(k);
@@ -104,14 +117,14 @@ pub fn fit_link(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions)
         parts.push(rescore(a, options, threshold, room));
         parts.push(rescore(b, options, threshold, room));
     }
-    let pieces: Vec<ConvexPiece> = parts.into_iter().map(|p| p.hull).collect();
+    let pieces: Vec<FitBox> = parts.into_iter().map(|p| p.hull).collect();
     let model_volume = pieces.iter().map(|p| p.volume).sum();
     let worst_outside = vertices.iter().map(|v| outside_all(&pieces, *v)).fold(0.0, f64::max);
     Ok(LinkFit { mesh_volume: closed_volume(vertices, triangles), hull_volume, model_volume, worst_outside, pieces })
 }
 
 /// A part with its best cut searched when `search` (there is room for more pieces).
-fn make_part(tris: Vec<Tri>, hull: ConvexPiece, options: &FitOptions, threshold: f64, search: bool) -> Part {
+fn make_part(tris: Vec<Tri>, hull: FitBox, options: &FitOptions, threshold: f64, search: bool) -> Part {
     let mut part = Part { tris, hull, best: None };
     if search {
         part.best = best_cut(&part, options).filter(|(gain, _)| *gain >= threshold);
@@ -123,43 +136,74 @@ fn rescore(p: Part, options: &FitOptions, threshold: f64, search: bool) -> Part 
     make_part(p.tris, p.hull, options, threshold, search)
 }
 
-/// The cut of `part` that removes the most hull volume, with the two sides. Cuts are
-/// tried best first until both hulls are verified to hold their side's points (the
-/// hull code may lose points on the many coplanar ones a cut makes).
+/// The cut of `part` that removes the most box volume, with the two sides.
 fn best_cut(part: &Part, options: &FitOptions) -> Option<(f64, Box<(Part, Part)>)> {
-    let mut candidates: Vec<(f64, Vec3, f32)> = Vec::new();
+    let mut best: Option<(f64, Box<(Part, Part)>)> = None;
     for n in cut_axes(&part.tris) {
         let (lo, hi) = part.tris.iter().flatten().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| (lo.min(n.dot(*v)), hi.max(n.dot(*v))));
-        if hi - lo < 1e-4 {
+        if hi - lo < 1e-3 {
             continue;
         }
         for k in 1..=options.offsets {
             let d = lo + (hi - lo) * k as f32 / (options.offsets + 1) as f32;
             let (left, right) = split(&part.tris, n, d);
-            let (Some(hl), Some(hr)) = (hull_of(&left), hull_of(&right)) else { continue };
-            candidates.push((part.hull.volume - hl.volume - hr.volume, n, d));
+            let (Some(bl), Some(br)) = (box_of(&left), box_of(&right)) else { continue };
+            let gain = part.hull.volume - bl.volume - br.volume;
+            if best.as_ref().is_none_or(|b| gain > b.0) {
+                best = Some((gain, Box::new((Part { tris: left, hull: bl, best: None }, Part { tris: right, hull: br, best: None }))));
+            }
         }
     }
-    candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-    candidates.into_iter().take(8).find_map(|(gain, n, d)| {
-        let (left, right) = split(&part.tris, n, d);
-        let (hl, hr) = (hull_of(&left)?, hull_of(&right)?);
-        (holds(&hl, &left) && holds(&hr, &right)).then(|| (gain, Box::new((Part { tris: left, hull: hl, best: None }, Part { tris: right, hull: hr, best: None }))))
-    })
+    best
 }
 
-/// Rounding allowed when a hull is checked against its points, metres.
-const HOLD_TOLERANCE: f64 = 1e-4;
-
-/// Whether every corner of the triangles is inside the hull (within rounding).
-fn holds(hull: &ConvexPiece, tris: &[Tri]) -> bool {
-    tris.iter().flatten().all(|p| outside(hull, *p) <= HOLD_TOLERANCE)
+/// The smallest box around the triangles' corners among the candidate orientations:
+/// the link frame, the principal axes, and turns of 7.5° … 82.5° about each link axis.
+/// `None` without triangles.
+fn box_of(tris: &[Tri]) -> Option<FitBox> {
+    if tris.is_empty() {
+        return None;
+    }
+    let pts: Vec<DVec3> = tris.iter().flatten().map(|v| v.as_dvec3()).collect();
+    let mut frames = vec![DMat3::IDENTITY];
+    let [a, b, _] = principal_axes(tris);
+    let c = a.cross(b);
+    if c.length() > 0.5 {
+        frames.push(DMat3::from_cols(a, b, c.normalize()));
+    }
+    for k in 1..12 {
+        let t = (k as f64 * 7.5).to_radians();
+        frames.extend([DMat3::from_rotation_x(t), DMat3::from_rotation_y(t), DMat3::from_rotation_z(t)]);
+    }
+    frames
+        .into_iter()
+        .map(|axes| {
+            let t = axes.transpose();
+            let (lo, hi) = pts.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+                let l = t * *p;
+                (lo.min(l), hi.max(l))
+            });
+            let half = ((hi - lo) * 0.5).max(DVec3::splat(MIN_HALF));
+            FitBox { center: axes * ((lo + hi) * 0.5), axes, half, volume: 8.0 * half.x * half.y * half.z }
+        })
+        .min_by(|x, y| x.volume.total_cmp(&y.volume))
 }
 
 /// The link frame's axes and the part's principal axes (those not close to one of the
 /// first three).
 fn cut_axes(tris: &[Tri]) -> Vec<Vec3> {
     let mut axes = vec![Vec3::X, Vec3::Y, Vec3::Z];
+    for v in principal_axes(tris) {
+        let v = v.as_vec3().normalize_or_zero();
+        if v != Vec3::ZERO && axes.iter().all(|a| a.dot(v).abs() < 0.98) {
+            axes.push(v);
+        }
+    }
+    axes
+}
+
+/// The principal axes of the triangles' corners (eigenvectors of their covariance).
+fn principal_axes(tris: &[Tri]) -> [DVec3; 3] {
     let pts: Vec<DVec3> = tris.iter().flatten().map(|v| v.as_dvec3()).collect();
     let mean = pts.iter().copied().sum::<DVec3>() / pts.len().max(1) as f64;
     let mut cov = [[0.0f64; 3]; 3];
@@ -171,13 +215,7 @@ fn cut_axes(tris: &[Tri]) -> Vec<Vec3> {
             }
         }
     }
-    for v in symmetric_eigenvectors(cov) {
-        let v = v.as_vec3().normalize_or_zero();
-        if v != Vec3::ZERO && axes.iter().all(|a| a.dot(v).abs() < 0.98) {
-            axes.push(v);
-        }
-    }
-    axes
+    symmetric_eigenvectors(cov)
 }
 
 /// The eigenvectors of a symmetric 3×3 matrix (cyclic Jacobi rotations).
@@ -258,55 +296,30 @@ fn fan(poly: &[Vec3], out: &mut Vec<Tri>) {
     }
 }
 
-/// The convex hull of the triangles' corners, `None` when flat or empty.
-fn hull_of(tris: &[Tri]) -> Option<ConvexPiece> {
+/// The volume of the convex hull of the triangles' corners, `None` when flat or empty
+/// (parry's hull may panic on degenerate input; that is `None` too).
+fn hull_volume(tris: &[Tri]) -> Option<f64> {
     let mut pts: Vec<Vec3> = tris.iter().flatten().copied().collect();
     pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)).then(a.z.total_cmp(&b.z)));
     pts.dedup();
     if pts.len() < 4 {
         return None;
     }
-    // parry's hull may panic on degenerate input; that is "no hull" here.
     let (vertices, triangles) = std::panic::catch_unwind(|| parry3d::transformation::try_convex_hull(&pts)).ok()?.ok()?;
-    if triangles.len() < 4 {
-        return None;
-    }
-    let center = vertices.iter().map(|v| v.as_dvec3()).sum::<DVec3>() / vertices.len() as f64;
-    let mut volume = 0.0;
-    let mut tri_out = Vec::with_capacity(triangles.len());
-    for t in &triangles {
-        let [a, b, c] = t.map(|i| vertices[i as usize].as_dvec3() - center);
-        let det = a.dot(b.cross(c));
-        volume += det.abs() / 6.0;
-        // Outward: the centre is on the inner side of every face.
-        tri_out.push(if det >= 0.0 { *t } else { [t[0], t[2], t[1]] });
-    }
-    (volume > 1e-12).then_some(ConvexPiece { vertices, triangles: tri_out, volume })
-}
-
-/// How far `p` is outside the hull: the largest signed distance to its face planes
-/// (≤ 0 inside).
-pub fn outside(piece: &ConvexPiece, p: Vec3) -> f64 {
-    let p = p.as_dvec3();
-    piece
-        .triangles
+    let center = vertices.iter().map(|v| v.as_dvec3()).sum::<DVec3>() / vertices.len().max(1) as f64;
+    let volume: f64 = triangles
         .iter()
         .map(|t| {
-            let [a, b, c] = t.map(|i| piece.vertices[i as usize].as_dvec3());
-            let n = (b - a).cross(c - a);
-            let len = n.length();
-            if len < 1e-18 {
-                f64::NEG_INFINITY
-            } else {
-                (p - a).dot(n) / len
-            }
+            let [a, b, c] = t.map(|i| vertices[i as usize].as_dvec3() - center);
+            a.dot(b.cross(c)).abs() / 6.0
         })
-        .fold(f64::NEG_INFINITY, f64::max)
+        .sum();
+    (volume > 1e-12).then_some(volume)
 }
 
 /// How far `p` is outside the nearest piece (0 when inside one).
-fn outside_all(pieces: &[ConvexPiece], p: Vec3) -> f64 {
-    pieces.iter().map(|h| outside(h, p)).fold(f64::INFINITY, f64::min).max(0.0)
+fn outside_all(pieces: &[FitBox], p: Vec3) -> f64 {
+    pieces.iter().map(|b| b.outside(p)).fold(f64::INFINITY, f64::min).max(0.0)
 }
 
 /// The enclosed volume of a closed mesh (every edge used by exactly two triangles, in
@@ -371,7 +384,7 @@ mod tests {
         let truth = 0.04 + 0.032;
         assert!((fit.mesh_volume.unwrap() - truth).abs() < 1e-6, "{:?}", fit.mesh_volume);
         assert!(fit.hull_volume > 1.8 * truth, "one hull is fat: {}", fit.hull_volume);
-        assert!(fit.model_volume < 1.02 * truth, "cut into the two boxes: {} pieces, {}", fit.pieces.len(), fit.model_volume);
+        assert!(fit.model_volume < 1.05 * truth, "cut into the two boxes: {} pieces, {}", fit.pieces.len(), fit.model_volume);
         assert!(fit.worst_outside < 1e-6);
         // Every point of the surface is inside: sample the triangles.
         for tri in &t {
