@@ -19,9 +19,10 @@ fn takt(args: &[&str]) -> Output {
 /// Joint configurations (degrees) the targets of the test cell are made from, per robot
 /// of the fixture: poses the built-in collision geometry finds clear of self-collision,
 /// and straight segments between them that stay so (the FANUC's forearm meets its upper
-/// arm below J3 ≈ −4°, the ABB's wrist its flange beyond |J5| ≈ 44°).
+/// arm below J3 ≈ −4°; with the real ABB meshes its wrist fork meets the 60 mm gun for
+/// 10° ≤ |J5| ≤ 80°, so the ABB's configurations keep J5 near 0).
 const R1_CONFIGS: [[f64; 6]; 2] = [[20.0, 10.0, 10.0, 0.0, -80.0, 0.0], [-15.0, 5.0, 20.0, 10.0, -70.0, 0.0]];
-const R2_CONFIGS: [[f64; 6]; 2] = [[10.0, 10.0, 10.0, 0.0, 30.0, 0.0], [-15.0, 20.0, 0.0, 10.0, 20.0, 0.0]];
+const R2_CONFIGS: [[f64; 6]; 2] = [[10.0, 10.0, 10.0, 0.0, 3.0, 0.0], [-15.0, 20.0, 0.0, 10.0, 2.0, 0.0]];
 
 /// The fixture's two robots without obstacles, with four targets made by forward
 /// kinematics from the configurations above: W001 (R1 only, spin step 30°), W002 (any
@@ -426,7 +427,9 @@ fn path_shape_errors() {
 /// The p4 solution the README showed before robots were coordinated (planned robot by
 /// robot, no zones, times from the paper's eq. (6)): robots overlap on the shared clock,
 /// and the robot–robot check must fail it, naming both robots and the nominal time. (It
-/// also breaks the approach-corridor rule near several welds.)
+/// also breaks the approach-corridor rule near several welds, and, checked with the real
+/// FANUC geometry it was not planned with, the wrist comes within the margin of the
+/// pillars and folds onto itself — what the hand-made blocks missed.)
 #[test]
 fn the_uncoordinated_p4_solution_fails_robot_robot() {
     let mut cell = takt::cell::demo::load("p4").unwrap();
@@ -438,8 +441,10 @@ fn the_uncoordinated_p4_solution_fails_robot_robot() {
     assert!(!interfere.is_empty(), "{:#?}", report.errors);
     assert!(interfere.iter().all(|e| e.starts_with("robots R")), "{interfere:#?}");
     assert!(interfere.iter().any(|e| e.contains("interfere (closer than 50 mm") && e.contains("nominal")), "{interfere:#?}");
-    // Apart from robot pairs only the gun's corridor rule is broken: the file is
-    // otherwise valid under its metric.
-    let other: Vec<&String> = report.errors.iter().filter(|e| !e.starts_with("robots R") && !e.contains("tool") && !e.contains("collision_free: true")).collect();
+    assert!(report.errors.iter().any(|e| e.contains("link_5 hits obstacle")), "the real wrist is wider than the old blocks: {:#?}", report.errors);
+    // Apart from robot pairs only geometry is broken (the gun's corridor, the real arm's
+    // links): the file is otherwise valid under its metric.
+    let geometry = |e: &str| e.contains("tool") || e.contains("hits obstacle") || e.contains("self: ");
+    let other: Vec<&String> = report.errors.iter().filter(|e| !e.starts_with("robots R") && !geometry(e) && !e.contains("collision_free: true")).collect();
     assert!(other.is_empty(), "{other:#?}");
 }

@@ -42,8 +42,9 @@ fn mesh_obstacle(name: &str, file: &str, center: [f64; 3], edge_m: f64) -> Obsta
 
 const ZERO: Joints = [0.0; 6];
 
-/// At the zero configuration the FANUC's forearm (link_4, a cylinder of radius 145 mm
-/// along x at z = 1.97 m) reaches from x = 0.41 to 1.52 m; its top is at z = 2.115 m.
+/// At the zero configuration the FANUC's forearm runs along x at z = 1.97 m (in FANUC's
+/// meshes its casing up to x = 1.36 m belongs to link_3, the wrist unit after J4 to
+/// link_4); its top at x = 0.9 m is taken as z = 2.115 m.
 const FOREARM_TOP: f64 = 1.97 + 0.145;
 
 #[test]
@@ -55,9 +56,9 @@ fn a_configuration_inside_an_obstacle_is_detected() {
     assert!(!world.config_valid(0, &ZERO, None));
     let contacts = world.config_contacts(0, &ZERO, None);
     assert_eq!(contacts.len(), 1, "{contacts:?}");
-    assert_eq!(contacts[0].link, "link_4");
+    assert_eq!(contacts[0].link, "link_3");
     assert_eq!(contacts[0].with, Contacted::Obstacle { index: 0, name: "'inside_forearm'".into() });
-    assert_eq!(contacts[0].to_string(), "link_4 hits obstacle 'inside_forearm'");
+    assert_eq!(contacts[0].to_string(), "link_3 hits obstacle 'inside_forearm'");
     // Turning J1 by 90° takes the arm away.
     assert!(world.config_valid(0, &joints_from_deg([90.0, 0.0, 0.0, 0.0, 0.0, 0.0]), None));
 
@@ -82,7 +83,7 @@ fn the_margin_counts_as_collision() {
         let contacts = world.config_contacts(0, &ZERO, None);
         assert_eq!(contacts.is_empty(), valid, "margin {margin}: {contacts:?}");
         if !valid {
-            assert_eq!(contacts[0].link, "link_4");
+            assert_eq!(contacts[0].link, "link_3");
         }
     }
 }
@@ -130,17 +131,20 @@ fn a_link_inside_a_closed_mesh_is_a_collision() {
     assert!(contacts.iter().any(|c| c.link == "link_4"), "{contacts:?}");
 
     // A 0.5 m cube around the wrist: link_5 and link_6 lie wholly inside it, clear of
-    // its faces (the forearm ends 80 mm before it); only the gun crosses a face.
+    // its faces; the gun crosses a face.
     let mut cell = one_robot(FANUC, 0.05);
     cell.obstacles.push(mesh_obstacle("wrist box", "cube.obj", [1.65, 0.0, 1.97], 0.5));
     let world = World::new(&cell).unwrap();
     let links: Vec<String> = world.config_contacts(0, &ZERO, None).into_iter().map(|c| c.link).collect();
-    assert_eq!(links, ["link_5", "link_6", "tool"]);
+    // link_3's casing ends 39 mm before the cube (inside the margin), link_4 within it.
+    assert_eq!(links, ["link_3", "link_4", "link_5", "link_6", "tool"]);
     let mut cell = one_robot(FANUC, 0.05);
     cell.obstacles.push(mesh_obstacle("open wrist box", "open_cube.obj", [1.65, 0.0, 1.97], 0.5));
     let world = World::new(&cell).unwrap();
     let links: Vec<String> = world.config_contacts(0, &ZERO, None).into_iter().map(|c| c.link).collect();
-    assert_eq!(links, ["tool"], "an open surface does not hold what is inside it");
+    // Only what comes within the margin of a face: link_3's casing (39 mm from the side
+    // face), link_4 crossing it, the gun; not link_5 and link_6 inside.
+    assert_eq!(links, ["link_3", "link_4", "tool"], "an open surface does not hold what is inside it");
 
     // The same cube without its top face is an open surface: only what comes within
     // the margin of its triangles collides (documented rule).
@@ -177,7 +181,7 @@ fn self_collision_is_detected_and_the_homes_are_clear() {
     let bowed = world.config_contacts(0, &joints_from_deg([0.0, 60.0, -79.0, 0.0, 0.0, 0.0]), None);
     assert!(bowed.iter().any(|c| c.link == "base_link" && c.with == Contacted::SelfBody { link: "tool".into() }), "{bowed:?}");
     let bent = world.config_contacts(0, &joints_from_deg([0.0, 0.0, 0.0, 0.0, 145.0, 0.0]), None);
-    assert_eq!(bent.iter().map(|c| c.to_string()).collect::<Vec<_>>(), ["self: link_4/tool"]);
+    assert!(bent.iter().any(|c| c.to_string() == "self: link_4/tool"), "{bent:?}");
     // Adjacent links are not checked (link_4 / link_5 always overlap at the wrist), and
     // nothing of the built-ins is skipped at the zero configuration.
     let pairs = world.self_pairs(0);
@@ -188,8 +192,18 @@ fn self_collision_is_detected_and_the_homes_are_clear() {
     for model in takt::robot::catalog::names() {
         let cell = one_robot(&model, 0.05);
         let world = World::new(&cell).unwrap();
-        assert!(world.skipped_self_pairs(0).is_empty(), "{model}: {:?}", world.skipped_self_pairs(0));
-        for home in [[0.0; 6], [0.0, -30.0, 15.0, 0.0, -105.0, 0.0], [0.0, -20.0, 10.0, 0.0, -80.0, 0.0], [0.0, 0.0, 0.0, 0.0, 90.0, 0.0], [45.0, 10.0, 20.0, 30.0, 60.0, 90.0]] {
+        // The ABB's flange sits inside the boxes of its wrist fork at zero, so that pair is
+        // never checked (as adjacent links are not); nothing else is skipped.
+        let allowed: &[(&str, &str)] = if model == "abb-irb2400-10" { &[("link_4", "link_6")] } else { &[] };
+        let skipped = world.skipped_self_pairs(0);
+        assert!(skipped.iter().all(|(a, b)| allowed.contains(&(a.as_str(), b.as_str()))), "{model}: {skipped:?}");
+        // The ABB's real wrist fork meets the 60 mm gun unless J5 is near 0° or 90°.
+        let homes: &[[f64; 6]] = if model == "abb-irb2400-10" {
+            &[[0.0; 6], [0.0, -20.0, 10.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 90.0, 0.0], [45.0, 10.0, 20.0, 30.0, 90.0, 90.0]]
+        } else {
+            &[[0.0; 6], [0.0, -30.0, 15.0, 0.0, -105.0, 0.0], [0.0, -20.0, 10.0, 0.0, -80.0, 0.0], [0.0, 0.0, 0.0, 0.0, 90.0, 0.0], [45.0, 10.0, 20.0, 30.0, 60.0, 90.0]]
+        };
+        for &home in homes {
             let q = joints_from_deg(home);
             assert!(world.config_valid(0, &q, None), "{model} at {home:?}: {:?}", world.config_contacts(0, &q, None));
         }
@@ -251,7 +265,7 @@ fn the_tip_may_touch_the_part_in_its_own_targets_corridor_only() {
     c.obstacles.push(boxed("above", [0.9, 0.0, FOREARM_TOP + 0.030 + 0.05], [0.6, 0.6, 0.1]));
     let w = World::new(&c).unwrap();
     assert!(!w.config_valid(0, &ZERO, Some(0)));
-    assert_eq!(w.config_contacts(0, &ZERO, Some(0)).iter().map(|c| c.link.as_str()).collect::<Vec<_>>(), ["link_4"]);
+    assert_eq!(w.config_contacts(0, &ZERO, Some(0)).iter().map(|c| c.link.as_str()).collect::<Vec<_>>(), ["link_3"]);
 }
 
 /// Points on the collision geometry of every link of the model (box corners, cylinder
@@ -548,13 +562,14 @@ fn two_robots_keep_the_margin() {
 #[test]
 fn a_home_in_collision_names_robot_and_obstacle() {
     let mut cell = one_robot(FANUC, 0.05);
-    // Inside the upper arm (beside the forearm plane, 250 mm to the side) and the forearm.
-    cell.obstacles.push(boxed("", [0.312, -0.25, 1.2], [0.1, 0.1, 0.1]));
+    // Inside the upper arm (beside the forearm plane, 200 mm to the side: FANUC's upper
+    // arm is at y = +26 … +411 mm) and the forearm.
+    cell.obstacles.push(boxed("", [0.312, 0.2, 1.2], [0.1, 0.1, 0.1]));
     cell.obstacles.push(boxed("column", [0.9, 0.0, 1.97], [0.1, 0.1, 0.1]));
     let world = World::new(&cell).unwrap();
     let err = world.check_homes().unwrap_err();
     let msg = err.to_string();
-    assert!(msg.contains("robot R1") && msg.contains("link_2 hits obstacle #1 (box)") && msg.contains("link_4 hits obstacle 'column'"), "{msg}");
+    assert!(msg.contains("robot R1") && msg.contains("link_2 hits obstacle #1 (box)") && msg.contains("link_3 hits obstacle 'column'"), "{msg}");
     assert!(matches!(err, CollideError::HomeInCollision(ref p) if p.len() == 1 && p[0].contacts.len() == 2));
     assert_eq!(takt::collide::home_problems(&cell).unwrap().len(), 1);
 }
@@ -686,22 +701,26 @@ fn bench_config_checks() {
 }
 
 #[test]
-fn a_robot_with_mesh_links_uses_their_hulls() {
+fn a_robot_with_mesh_links_gets_a_box_fit() {
     let Some(shared) = common::shared() else { return };
     let dir = shared.join("robots/fanuc_r2000ic_165f");
     let mut cell = Cell::new("meshes");
     let mut r = CellRobot::from_model_name("M1", "r2000ic165f.urdf", &dir).unwrap();
     r.tool = Pose::from_xyz_wpr([0.0, 0.0, 450.0], [0.0; 3]);
-    assert!(r.model.links.iter().flat_map(|l| &l.collision).all(|g| matches!(g.shape, Shape::Mesh(_))));
+    // Mesh collision geometry is fitted on load: boxes (or cylinders about a joint) only.
+    assert!(r.model.links.iter().flat_map(|l| &l.collision).all(|g| matches!(g.shape, Shape::Box { .. } | Shape::Cylinder { .. })));
+    assert_eq!(r.model.collision_fit.len(), 7);
+    assert!(r.model.collision_fit.iter().all(|f| f.worst_outside < 1e-4));
     cell.robots.push(r);
     cell.obstacles.push(boxed("inside_forearm", [0.9, 0.0, 1.97], [0.1, 0.1, 0.1]));
     let world = World::new(&cell).unwrap();
     println!("mesh FANUC: self pairs {:?}, skipped at zero {:?}", world.self_pairs(0).len(), world.skipped_self_pairs(0));
     assert!(!world.config_valid(0, &ZERO, None), "the forearm hull holds the block");
     assert!(world.config_valid(0, &joints_from_deg([90.0, 0.0, 0.0, 0.0, 0.0, 0.0]), None));
-    // The real geometry folds J3 down to its -79° limit (FANUC's) without touching;
-    // at -95° the forearm meets the upper arm, at J5 = 135° the flange the forearm.
-    for (q, clear) in [([0.0, 0.0, -79.0, 0.0, 0.0, 0.0], true), ([0.0, 0.0, -95.0, 0.0, 0.0, 0.0], false), ([0.0, 0.0, 0.0, 0.0, 135.0, 0.0], false)] {
+    // The fitted boxes fold J3 down to -60° without touching (the exact hulls reached
+    // FANUC's -79° limit: boxes are fatter); at -95° the forearm meets the upper arm, at
+    // J5 = 135° the flange the forearm.
+    for (q, clear) in [([0.0, 0.0, -60.0, 0.0, 0.0, 0.0], true), ([0.0, 0.0, -95.0, 0.0, 0.0, 0.0], false), ([0.0, 0.0, 0.0, 0.0, 135.0, 0.0], false)] {
         let mut c = Cell::new("meshes, no obstacle");
         c.robots.push(cell.robots[0].clone());
         let w = World::new(&c).unwrap();

@@ -77,7 +77,8 @@ fn built_in_robots_state_where_their_limits_come_from() {
 #[test]
 fn a_robot_file_sets_jerk_limits_and_bad_ones_are_named() {
     let dir = tempfile::tempdir().unwrap();
-    let urdf = std::fs::read_to_string("assets/robots/fanuc-r2000ic-165f.urdf").unwrap();
+    // The KUKA: primitives only, so the URDF stands alone in the temporary folder.
+    let urdf = std::fs::read_to_string("assets/robots/kuka-kr6-r700-sixx.urdf").unwrap();
     std::fs::write(dir.path().join("arm.urdf"), urdf).unwrap();
     let write = |jerk: &str| {
         let p = dir.path().join("arm.robot.json");

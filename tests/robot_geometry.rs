@@ -12,16 +12,28 @@ use takt::robot::{catalog, RobotModel, Shape, TriMesh};
 /// Containment tolerance of the issue: 1 mm.
 const TOLERANCE: f64 = 1e-3;
 
-/// A box piece: the link-frame pose of its centre and its half extents.
+/// A piece: the link-frame pose of its centre and its half extents (a box), or its
+/// radius and half length along its z axis (a cylinder).
 struct Piece {
     pose: takt::geom::Pose,
     half: glam::DVec3,
+    round: bool,
 }
 
-/// How far `p` lies outside the nearest piece (≤ 0 inside): the box's face distances
-/// in its own frame.
+/// How far `p` lies outside the nearest piece (≤ 0 inside): the face distances in the
+/// piece's own frame.
 fn outside(pieces: &[Piece], p: [f64; 3]) -> f64 {
-    pieces.iter().map(|b| (b.pose.inverse().transform_point(glam::DVec3::from(p)).abs() - b.half).max_element()).fold(f64::INFINITY, f64::min)
+    pieces
+        .iter()
+        .map(|b| {
+            let l = b.pose.inverse().transform_point(glam::DVec3::from(p));
+            if b.round {
+                (l.truncate().length() - b.half.x).max(l.z.abs() - b.half.z)
+            } else {
+                (l.abs() - b.half).max_element()
+            }
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn model_pieces(model: &RobotModel, link: &str) -> Vec<Piece> {
@@ -30,8 +42,9 @@ fn model_pieces(model: &RobotModel, link: &str) -> Vec<Piece> {
         .iter()
         .map(|g| {
             match &g.shape {
-                Shape::Box { half_extents } => Piece { pose: g.origin, half: *half_extents },
-                other => panic!("{}/{link}: the fitted model is made of boxes, found {other:?}", model.name),
+                Shape::Box { half_extents } => Piece { pose: g.origin, half: *half_extents, round: false },
+                Shape::Cylinder { radius, length } => Piece { pose: g.origin, half: glam::DVec3::new(*radius, *radius, length * 0.5), round: true },
+                other => panic!("{}/{link}: the fitted model is made of boxes and cylinders, found {other:?}", model.name),
             }
         })
         .collect()

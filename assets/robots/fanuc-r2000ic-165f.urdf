@@ -53,7 +53,7 @@
   </link>
   <link name="link_6">
     <visual><origin xyz="-0.215 0 0" rpy="0 0 0"/><geometry><mesh filename="fanuc-r2000ic-165f/visual/j6.dae"/></geometry><material name="dark_grey"/></visual>
-    <collision><origin xyz="-0.018249999880790707 0.0 0.000999990850687027" rpy="-0.0 -0.0 0.0"/><geometry><box size="0.036500006914138794 0.15998244285583496 0.15799998492002487"/></geometry></collision>
+    <collision><origin xyz="-0.018249999880790707 0.0 0.0" rpy="-1.5707963267948966 -0.0 1.5707963267948966"/><geometry><cylinder radius="0.08000013398434486" length="0.036500006914138794"/></geometry></collision>
   </link>
   <link name="tool0"/>
   <joint name="joint_1" type="revolute">

@@ -14,4 +14,4 @@ printf '{"urdf": "%s", "tip": "fanuc_flange"}\n' "$(realpath $S/fanuc_r2000ic_16
 "$TAKT" fit-collision "$tmp/fanuc.robot.json" --from-visual --out assets/robots/fanuc-r2000ic-165f
 # ROS-Industrial's ABB IRB 2400 (Apache-2.0). Its link_2 visual lacks the parallel rod
 # behind the lower arm that the package's link_2_whole collision hull covers: fit both.
-"$TAKT" fit-collision $S/abb_irb2400/irb2400.urdf --from-visual --add-collision link_2 --out assets/robots/abb-irb2400-10
+"$TAKT" fit-collision $S/abb_irb2400/irb2400.urdf --from-visual --add-collision link_2 --boxes 42 --out assets/robots/abb-irb2400-10

@@ -58,8 +58,9 @@ def urdf(name, body_mat, links, joints, tool_rpy, meshes=None):
         o.append('    <visual>%s<geometry><mesh filename="%s"/></geometry><material name="%s"/></visual>' % (org, visual, m))
         for b in pieces:
             xyz = [b["xyz"][i] + offset[i] for i in range(3)]
-            o.append('    <collision><origin xyz="%s" rpy="%s"/><geometry><box size="%s"/></geometry></collision>' % (
-                " ".join(repr(x) for x in xyz), " ".join(repr(x) for x in b["rpy"]), " ".join(repr(x) for x in b["size"])))
+            g = ('<cylinder radius="%r" length="%r"/>' % tuple(b["cylinder"])) if "cylinder" in b else ('<box size="%s"/>' % " ".join(repr(x) for x in b["size"]))
+            o.append('    <collision><origin xyz="%s" rpy="%s"/><geometry>%s</geometry></collision>' % (
+                " ".join(repr(x) for x in xyz), " ".join(repr(x) for x in b["rpy"]), g))
         o.append('  </link>')
     for lname, prims in ([] if meshes else links):
         o.append('  <link name="%s">' % lname)

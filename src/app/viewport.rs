@@ -474,6 +474,7 @@ impl Viewport {
                     ui.checkbox(&mut l.vias, "Via points");
                     ui.checkbox(&mut l.obstacles, "Obstacles");
                     ui.checkbox(&mut l.roadmap, "Roadmap (chosen robot)");
+                    ui.checkbox(&mut l.vendor_colors, "Vendor colours").on_hover_text("Robots in their makers' colours, base and gun in the tour colour; off: the whole robot in its tour colour");
                 });
                 if input.stale && input.solution.is_some() {
                     ui.label(egui::RichText::new("⚠ tours stale").color(super::panels::WARN).strong());
@@ -490,8 +491,8 @@ impl Viewport {
     }
 }
 
-fn layers_key(l: &Layers) -> [bool; 6] {
-    [l.grid, l.targets, l.tours, l.vias, l.obstacles, l.roadmap]
+fn layers_key(l: &Layers) -> [bool; 7] {
+    [l.grid, l.targets, l.tours, l.vias, l.obstacles, l.roadmap, l.vendor_colors]
 }
 
 /// The hover tooltip: what it is, where, and what the solution does with it.

@@ -52,7 +52,7 @@ pub fn run(args: &FitArgs<'_>) -> Result<(), CliError> {
     if let Some(missing) = args.add_collision.iter().find(|n| !model.links.iter().any(|l| &l.name == *n)) {
         return Err(CliError::bad_input(format!("--add-collision: no chain link '{missing}' in {}", args.robot.display())));
     }
-    let mut reports = fit_links(&mut model.links, &FitOptions::default(), args.boxes).map_err(|e| CliError::bad_input(format!("{}: {e}", args.robot.display())))?;
+    let mut reports = fit_links(&mut model.links, &model.steps, &FitOptions::default(), args.boxes).map_err(|e| CliError::bad_input(format!("{}: {e}", args.robot.display())))?;
     for r in reports.iter_mut().filter(|r| args.add_collision.contains(&r.link)) {
         // Two overlapping meshes have no single enclosed volume to compare with.
         r.mesh_volume = None;
@@ -71,6 +71,11 @@ pub fn run(args: &FitArgs<'_>) -> Result<(), CliError> {
                     "xyz": g.origin.translation.to_array(),
                     "rpy": crate::geom::wpr_from_rotation(&g.origin.rotation),
                     "size": (*half_extents * 2.0).to_array(),
+                })),
+                Shape::Cylinder { radius, length } => Some(json!({
+                    "xyz": g.origin.translation.to_array(),
+                    "rpy": crate::geom::wpr_from_rotation(&g.origin.rotation),
+                    "cylinder": [radius, length],
                 })),
                 _ => None,
             })

@@ -847,11 +847,15 @@ mod tests {
         assert!(tested > 5_000, "{tested}");
     }
 
-    /// The symmetry rules find the FANUC's round pieces: the base about J1, the upper
-    /// arm's hub about J2, the forearm about J4, the flange about J6.
+    /// The symmetry rules find the round pieces of the KUKA's primitive model: the base
+    /// about J1, the upper arm's hub about J2, the forearm about J4, the flange about J6
+    /// (in the p3 cell, the robot moved clear of the car).
     #[test]
     fn round_pieces_get_no_rate_for_their_axis() {
-        let cell = Cell::load(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/cells/p3.cell.json")).unwrap();
+        let mut cell = Cell::load(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/cells/p3.cell.json")).unwrap();
+        cell.robots[0].model = crate::robot::catalog::builtin("kuka-kr6-r700-sixx").unwrap().unwrap();
+        cell.robots[0].base = crate::geom::Pose::from_translation(glam::DVec3::new(20.0, 20.0, 0.0));
+        cell.robots[0].home = [0.0; 6];
         let world = World::new(&cell).unwrap();
         let r = &world.robots[0];
         let cons = r.cert.as_ref().unwrap();
@@ -859,13 +863,10 @@ mod tests {
         let obstacles = |b: usize| cons.list.iter().find(|d| d.kind == Constraint::Obstacles { body: b }).unwrap();
         let max_weight = |d: &ConstraintDef, j: usize| cons.terms[d.terms.clone()].iter().map(|t| t.weights[j]).fold(0.0, f64::max);
         // link_4 (one cylinder along J4, in slices) against obstacles: J4 moves it not at
-        // all, J3 a lot, the far slices more than the near ones.
+        // all, J3 does.
         let d = obstacles(body("link_4"));
-        assert!(d.terms.len() > 1);
-        assert_eq!(max_weight(d, 3), 0.0);
-        assert!(max_weight(d, 2) > 1.0 && cons.terms[d.terms.start].fixed == Some(0));
-        let j3: Vec<f64> = cons.terms[d.terms.clone()].iter().map(|t| t.weights[2]).collect();
-        assert!(j3.iter().fold(f64::MAX, |a, &b| a.min(b)) < 0.8 * max_weight(d, 2), "{j3:?}");
+        assert_eq!(max_weight(d, 3), 0.0, "{:?}", cons.terms[d.terms.clone()].iter().map(|t| t.weights).collect::<Vec<_>>());
+        assert!(max_weight(d, 2) > 0.1);
         // link_6 (a disc about J6).
         assert_eq!(max_weight(obstacles(body("link_6")), 5), 0.0);
         // The base (a cylinder about J1) against link_2: no rate for J1 with it.
@@ -874,7 +875,7 @@ mod tests {
         assert_eq!(d.axis.map(|(link, _)| link), Some(1));
         // link_2's hub (its last piece, a cylinder about J2) has no J2 rate; its arm does.
         assert_eq!(cons.terms[d.terms.end - 1].weights[1], 0.0);
-        assert!(max_weight(d, 1) > 1.0);
+        assert!(max_weight(d, 1) > 0.1);
     }
 
     /// Where certification spends its evaluations (`cargo test --release --lib

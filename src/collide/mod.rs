@@ -66,7 +66,7 @@
 //! **Self-collision.** Between bodies (links, gun, tip) of one robot with at least two
 //! moving joints between them; adjacent links (one joint) and bodies rigid with each
 //! other are never tested. Pairs that already overlap at the zero configuration are
-//! skipped too ([`World::skipped_self_pairs`]; none for the built-in robots). Margin
+//! skipped too ([`World::skipped_self_pairs`]; for the built-ins only the ABB IRB 2400's link_4/link_6, its flange inside its wrist fork's boxes). Margin
 //! [`SELF_MARGIN`] (0: the model's collision geometry carries its own padding).
 //!
 //! **Segment resolution.** For joint `j`, `r_j` bounds the distance of every robot point

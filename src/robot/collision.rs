@@ -3,7 +3,7 @@
 //! description says its meshes already are convex pieces; primitives stay as they are.
 
 use super::convex_fit::{fit_link, FitBox, FitOptions, LinkFit};
-use super::{Link, LinkGeometry, Shape};
+use super::{ChainStep, Link, LinkGeometry, Shape};
 use crate::geom::Pose;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -55,9 +55,13 @@ impl LinkCollisionReport {
 /// link's hull volume^⅔; up to `options.max_pieces` per link).
 /// Fits are remembered per process (the same meshes and options give the same boxes),
 /// so loading a model twice fits it once.
-pub fn fit_links(links: &mut [Link], options: &FitOptions, budget: usize) -> Result<Vec<LinkCollisionReport>, String> {
+pub fn fit_links(links: &mut [Link], steps: &[ChainStep], options: &FitOptions, budget: usize) -> Result<Vec<LinkCollisionReport>, String> {
     let mut jobs = Vec::new();
     for (k, link) in links.iter_mut().enumerate() {
+        // Link k is the child of step k − 1; a revolute step's axis passes through the
+        // child's origin.
+        let axis = k.checked_sub(1).and_then(|s| steps.get(s)).and_then(|s| s.joint).map(|(_, a)| a);
+        let options = &FitOptions { axis, ..*options };
         let (meshes, kept): (Vec<LinkGeometry>, Vec<LinkGeometry>) = std::mem::take(&mut link.collision).into_iter().partition(|g| matches!(g.shape, Shape::Mesh(_)));
         link.collision = kept;
         if meshes.is_empty() {
@@ -112,9 +116,11 @@ pub fn report(link: &str, fit: &LinkFit) -> LinkCollisionReport {
     }
 }
 
-/// A fitted box as link geometry.
+/// A fitted piece as link geometry (URDF cylinders run along their z axis, as the
+/// piece's).
 pub fn box_geometry(b: &FitBox) -> LinkGeometry {
-    LinkGeometry { origin: Pose::new(b.axes, b.center), shape: Shape::Box { half_extents: b.half }, color: None }
+    let shape = if b.round { Shape::Cylinder { radius: b.half.x, length: 2.0 * b.half.z } } else { Shape::Box { half_extents: b.half } };
+    LinkGeometry { origin: Pose::new(b.axes, b.center), shape, color: None }
 }
 
 /// All mesh entries of a link in one vertex/triangle list, in the link frame.
@@ -137,7 +143,7 @@ fn remembered_fit(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOption
         v.to_array().map(f32::to_bits).hash(&mut h);
     }
     triangles.hash(&mut h);
-    (options.max_pieces, options.min_gain.to_bits(), options.offsets).hash(&mut h);
+    (options.max_pieces, options.min_gain.to_bits(), options.offsets, options.axis.map(|a| a.to_array().map(f64::to_bits))).hash(&mut h);
     let key = h.finish();
     let fits = FITS.get_or_init(Default::default);
     if let Some(f) = fits.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {

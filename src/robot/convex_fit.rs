@@ -28,32 +28,43 @@ pub struct FitOptions {
     pub min_gain: f64,
     /// Cut offsets tried per axis (evenly spaced inside the part's extent).
     pub offsets: usize,
+    /// The link's own joint axis (through the link origin, link frame), when it has one:
+    /// a part may then take a cylinder about it instead of a box, which turning that
+    /// joint leaves in place (the segment checks exploit that).
+    pub axis: Option<DVec3>,
 }
 
 impl Default for FitOptions {
     fn default() -> FitOptions {
-        FitOptions { max_pieces: 8, min_gain: 0.01, offsets: 15 }
+        FitOptions { max_pieces: 8, min_gain: 0.01, offsets: 15, axis: None }
     }
 }
 
-/// One piece: an oriented box in the link frame, metres.
+/// One piece in the link frame, metres: an oriented box, or a cylinder along its third
+/// axis (`round`; radius `half.x` = `half.y`, half length `half.z`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FitBox {
     /// Centre.
     pub center: DVec3,
-    /// Orientation: the box's axes are the columns.
+    /// Orientation: the piece's axes are the columns.
     pub axes: DMat3,
     /// Half extents along the axes.
     pub half: DVec3,
+    /// A cylinder about `axes.z_axis` rather than a box.
+    pub round: bool,
     /// Volume, m³.
     pub volume: f64,
 }
 
 impl FitBox {
-    /// How far `p` is outside the box (≤ 0 inside): the largest of the face distances.
+    /// How far `p` is outside the piece (≤ 0 inside): the largest of the face distances.
     pub fn outside(&self, p: Vec3) -> f64 {
         let l = self.axes.transpose() * (p.as_dvec3() - self.center);
-        (l.abs() - self.half).max_element()
+        if self.round {
+            ((l.x * l.x + l.y * l.y).sqrt() - self.half.x).max(l.z.abs() - self.half.z)
+        } else {
+            (l.abs() - self.half).max_element()
+        }
     }
 }
 
@@ -104,7 +115,7 @@ pub fn fit_link(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions)
         return Err("a vertex is not finite".into());
     }
     let tris: Vec<Tri> = triangles.iter().map(|t| t.map(|i| vertices[i as usize])).collect();
-    let whole = box_of(&tris).ok_or("the mesh has no triangles")?;
+    let whole = box_of(&tris, options.axis).ok_or("the mesh has no triangles")?;
     let hull_volume = hull_volume(&tris).ok_or("the mesh is flat or has fewer than four points off one plane")?;
     let threshold = options.min_gain * whole.volume;
     let mut parts = vec![make_part(tris, whole, options, threshold, options.max_pieces > 1)];
@@ -147,7 +158,7 @@ fn best_cut(part: &Part, options: &FitOptions) -> Option<(f64, Box<(Part, Part)>
         for k in 1..=options.offsets {
             let d = lo + (hi - lo) * k as f32 / (options.offsets + 1) as f32;
             let (left, right) = split(&part.tris, n, d);
-            let (Some(bl), Some(br)) = (box_of(&left), box_of(&right)) else { continue };
+            let (Some(bl), Some(br)) = (box_of(&left, options.axis), box_of(&right, options.axis)) else { continue };
             let gain = part.hull.volume - bl.volume - br.volume;
             if best.as_ref().is_none_or(|b| gain > b.0) {
                 best = Some((gain, Box::new((Part { tris: left, hull: bl, best: None }, Part { tris: right, hull: br, best: None }))));
@@ -158,9 +169,10 @@ fn best_cut(part: &Part, options: &FitOptions) -> Option<(f64, Box<(Part, Part)>
 }
 
 /// The smallest box around the triangles' corners among the candidate orientations:
-/// the link frame, the principal axes, and turns of 7.5° … 82.5° about each link axis.
-/// `None` without triangles.
-fn box_of(tris: &[Tri]) -> Option<FitBox> {
+/// the link frame, the principal axes, and turns of 7.5° … 82.5° about each link axis;
+/// or the cylinder about `axis` (through the origin) when that is smaller. `None`
+/// without triangles.
+fn box_of(tris: &[Tri], axis: Option<DVec3>) -> Option<FitBox> {
     if tris.is_empty() {
         return None;
     }
@@ -184,9 +196,28 @@ fn box_of(tris: &[Tri]) -> Option<FitBox> {
                 (lo.min(l), hi.max(l))
             });
             let half = ((hi - lo) * 0.5).max(DVec3::splat(MIN_HALF));
-            FitBox { center: axes * ((lo + hi) * 0.5), axes, half, volume: 8.0 * half.x * half.y * half.z }
+            FitBox { center: axes * ((lo + hi) * 0.5), axes, half, round: false, volume: 8.0 * half.x * half.y * half.z }
         })
+        .chain(axis.and_then(|u| coaxial_cylinder(&pts, u)))
         .min_by(|x, y| x.volume.total_cmp(&y.volume))
+}
+
+/// The cylinder about the line through the origin along `u` around the points.
+fn coaxial_cylinder(pts: &[DVec3], u: DVec3) -> Option<FitBox> {
+    let z = u.try_normalize()?;
+    let x = z.any_orthonormal_vector();
+    let axes = DMat3::from_cols(x, z.cross(x), z);
+    let (mut lo, mut hi, mut r2) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for p in pts {
+        let a = p.dot(z);
+        lo = lo.min(a);
+        hi = hi.max(a);
+        r2 = r2.max((*p - z * a).length_squared());
+    }
+    // A hair wider than the farthest point: rounding must not leave it outside.
+    let r = r2.sqrt().max(MIN_HALF) * (1.0 + 1e-9) + 1e-7;
+    let h = ((hi - lo) * 0.5).max(MIN_HALF);
+    Some(FitBox { center: z * ((lo + hi) * 0.5), axes, half: DVec3::new(r, r, h), round: true, volume: std::f64::consts::PI * r * r * 2.0 * h })
 }
 
 /// The link frame's axes and the part's principal axes (those not close to one of the

@@ -173,7 +173,7 @@ impl RobotSpec {
         let file_err = |message: String| RobotError::RobotFile { path: urdf_path.to_path_buf(), message };
         let mut chain = parse_urdf(text, urdf_path, meshes, &UrdfOptions { tip: self.tip.clone(), load_meshes: true })?;
         let collision_fit = match self.collision_meshes.unwrap_or_default() {
-            CollisionMeshes::Fit => fit_links(&mut chain.links, &FitOptions::default(), super::collision::DEFAULT_BOX_BUDGET).map_err(|message| RobotError::Chain { path: urdf_path.to_path_buf(), message: format!("collision fit: {message}") })?,
+            CollisionMeshes::Fit => fit_links(&mut chain.links, &chain.steps, &FitOptions::default(), super::collision::DEFAULT_BOX_BUDGET).map_err(|message| RobotError::Chain { path: urdf_path.to_path_buf(), message: format!("collision fit: {message}") })?,
             CollisionMeshes::Convex => Vec::new(),
         };
         let geometry_source = self.geometry_source.clone().unwrap_or_else(|| {
