@@ -82,7 +82,7 @@ pub fn run(args: &FitArgs<'_>) -> Result<(), CliError> {
             .collect();
         links.push(json!({ "link": link.name, "boxes": boxes, "report": r, "over_coverage": r.over_coverage() }));
     }
-    let summary = json!({ "format": "takt-collision-fit/1", "robot": model.name, "source": args.robot.display().to_string(), "boxes": args.boxes, "fitted": if args.from_visual { "visual meshes" } else { "collision meshes" }, "collision_added": args.add_collision, "units": "metres, radians (URDF)", "links": links });
+    let summary = json!({ "format": "takt-collision-fit/1", "robot": model.name, "source": Path::new(&spec.urdf).file_name().map(|n| n.to_string_lossy().into_owned()), "boxes": args.boxes, "fitted": if args.from_visual { "visual meshes" } else { "collision meshes" }, "collision_added": args.add_collision, "units": "metres, radians (URDF)", "links": links });
     let files = [crate::export::ProgramFile { file_name: "fit.json".into(), robot: model.name.clone(), text: serde_json::to_string_pretty(&summary).expect("plain JSON") + "\n" }];
     crate::export::files::write_files(args.out, &files).map_err(|e| CliError::failed(e.to_string()))?;
     if args.json {

@@ -2,7 +2,7 @@
 //! replaced by a conservative fit of oriented boxes ([`super::convex_fit`]) unless the
 //! description says its meshes already are convex pieces; primitives stay as they are.
 
-use super::convex_fit::{fit_link, FitBox, FitOptions, LinkFit};
+use super::convex_fit::{fit_link_stages, FitBox, FitOptions, LinkFit};
 use super::{ChainStep, Link, LinkGeometry, Shape};
 use crate::geom::Pose;
 use glam::Vec3;
@@ -68,16 +68,13 @@ pub fn fit_links(links: &mut [Link], steps: &[ChainStep], options: &FitOptions, 
             continue;
         }
         let (vertices, triangles) = merged_in_link_frame(&meshes);
-        let fits = (1..=options.max_pieces.max(1))
-            .map(|m| remembered_fit(&vertices, &triangles, &FitOptions { max_pieces: m, ..*options }))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| format!("link '{}': {e}", link.name))?;
+        let fits = remembered_fit(&vertices, &triangles, options).map_err(|e| format!("link '{}': {e}", link.name))?;
         jobs.push((k, fits));
     }
     let mut count = vec![1usize; jobs.len()];
     let mut used = jobs.len();
     while used < budget {
-        let gain = |(j, fits): (usize, &Vec<Arc<LinkFit>>)| -> Option<(usize, f64)> {
+        let gain = |(j, fits): (usize, &Arc<Vec<LinkFit>>)| -> Option<(usize, f64)> {
             let c = count[j];
             // The volume removed over the link's area scale: the mean depth of empty
             // space one more box takes off, so a wrist counts as much as an upper arm.
@@ -136,8 +133,9 @@ pub fn merged_in_link_frame(meshes: &[LinkGeometry]) -> (Vec<Vec3>, Vec<[u32; 3]
     (vertices, triangles)
 }
 
-fn remembered_fit(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions) -> Result<Arc<LinkFit>, String> {
-    static FITS: OnceLock<Mutex<HashMap<u64, Arc<LinkFit>>>> = OnceLock::new();
+/// The fit of every piece count ([`fit_link_stages`]), remembered.
+fn remembered_fit(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions) -> Result<Arc<Vec<LinkFit>>, String> {
+    static FITS: OnceLock<Mutex<HashMap<u64, Arc<Vec<LinkFit>>>>> = OnceLock::new();
     let mut h = std::collections::hash_map::DefaultHasher::new();
     for v in vertices {
         v.to_array().map(f32::to_bits).hash(&mut h);
@@ -149,7 +147,7 @@ fn remembered_fit(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOption
     if let Some(f) = fits.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
         return Ok(f.clone());
     }
-    let fit = Arc::new(fit_link(vertices, triangles, options)?);
+    let fit = Arc::new(fit_link_stages(vertices, triangles, options)?);
     fits.lock().unwrap_or_else(|e| e.into_inner()).insert(key, fit.clone());
     Ok(fit)
 }

@@ -108,6 +108,13 @@ struct Part {
 
 /// Fits convex pieces to the triangles of one link (link frame, metres).
 pub fn fit_link(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions) -> Result<LinkFit, String> {
+    Ok(fit_link_stages(vertices, triangles, options)?.pop().expect("at least the one-piece stage"))
+}
+
+/// The fit after every cut: entry `k` has `k + 1` pieces (fewer entries than
+/// `options.max_pieces` when no cut is worth making). The greedy cuts do not depend on
+/// how many follow, so this is the fit for every piece count at the cost of one.
+pub fn fit_link_stages(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions) -> Result<Vec<LinkFit>, String> {
     if let Some(t) = triangles.iter().find(|t| t.iter().any(|&i| i as usize >= vertices.len())) {
         return Err(format!("triangle {t:?} names a vertex that does not exist"));
     }
@@ -117,8 +124,16 @@ pub fn fit_link(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions)
     let tris: Vec<Tri> = triangles.iter().map(|t| t.map(|i| vertices[i as usize])).collect();
     let whole = box_of(&tris, options.axis).ok_or("the mesh has no triangles")?;
     let hull_volume = hull_volume(&tris).ok_or("the mesh is flat or has fewer than four points off one plane")?;
+    let mesh_volume = closed_volume(vertices, triangles);
+    let stage = |parts: &[Part]| {
+        let pieces: Vec<FitBox> = parts.iter().map(|p| p.hull).collect();
+        let model_volume = pieces.iter().map(|p| p.volume).sum();
+        let worst_outside = vertices.iter().map(|v| outside_all(&pieces, *v)).fold(0.0, f64::max);
+        LinkFit { mesh_volume, hull_volume, model_volume, worst_outside, pieces }
+    };
     let threshold = options.min_gain * whole.volume;
     let mut parts = vec![make_part(tris, whole, options, threshold, options.max_pieces > 1)];
+    let mut stages = vec![stage(&parts)];
     while parts.len() < options.max_pieces.max(1) {
         let Some((k, _)) = parts.iter().enumerate().filter_map(|(k, p)| p.best.as_ref().map(|b| (k, b.0))).max_by(|a, b| a.1.total_cmp(&b.1)) else { break };
         let part = parts.swap_remove(k);
@@ -127,11 +142,9 @@ pub fn fit_link(vertices: &[Vec3], triangles: &[[u32; 3]], options: &FitOptions)
         let room = parts.len() + 2 < options.max_pieces;
         parts.push(rescore(a, options, threshold, room));
         parts.push(rescore(b, options, threshold, room));
+        stages.push(stage(&parts));
     }
-    let pieces: Vec<FitBox> = parts.into_iter().map(|p| p.hull).collect();
-    let model_volume = pieces.iter().map(|p| p.volume).sum();
-    let worst_outside = vertices.iter().map(|v| outside_all(&pieces, *v)).fold(0.0, f64::max);
-    Ok(LinkFit { mesh_volume: closed_volume(vertices, triangles), hull_volume, model_volume, worst_outside, pieces })
+    Ok(stages)
 }
 
 /// A part with its best cut searched when `search` (there is room for more pieces).
