@@ -729,3 +729,31 @@ fn a_robot_with_mesh_links_gets_a_box_fit() {
         assert!(contacts.iter().all(|c| matches!(c.with, Contacted::SelfBody { .. })));
     }
 }
+
+/// Planning treats every other robot at its home as an obstacle (with 10 mm to spare),
+/// `takt check`'s plain world does not: a forearm reaching into the neighbour's home
+/// pose is a collision only in the planning world, named after the neighbour's link.
+#[test]
+fn planning_avoids_the_neighbours_at_home() {
+    let mut cell = one_robot(FANUC, 0.05);
+    let mut r2 = cell.robots[0].clone();
+    r2.name = "R2".into();
+    // Facing R1 from 4.8 m away along x; both at the zero configuration (arm up, forearm
+    // and 450 mm gun forward): the TCPs at x = 2.257 m and 4.8 − 2.257 m, 0.29 m apart.
+    r2.base = Pose::from_xyz_wpr([4800.0, 0.0, 0.0], [0.0, 0.0, 180.0]);
+    cell.robots.push(r2);
+    let plain = World::new(&cell).unwrap();
+    let planning = World::for_planning(&cell).unwrap();
+    assert!(plain.config_valid(0, &ZERO, None) && planning.config_valid(0, &ZERO, None), "homes apart");
+    // R1's upper arm 20° forward, the forearm kept level: the gun 0.37 m further, into
+    // R2's at home.
+    let lean = joints_from_deg([0.0, 20.0, 20.0, 0.0, 0.0, 0.0]);
+    assert!(plain.config_valid(0, &lean, None), "no obstacle in the cell itself");
+    assert!(!planning.config_valid(0, &lean, None));
+    let contacts = planning.config_contacts(0, &lean, None);
+    assert!(contacts.iter().any(|c| c.to_string().contains("'R2 at home: ")), "{contacts:?}");
+    assert!(!planning.segment_valid(0, &ZERO, &lean, [None, None]));
+    // Its own pieces are never its obstacles: alone, the planning world is the plain one.
+    let alone = World::for_planning(&one_robot(FANUC, 0.05)).unwrap();
+    assert!(alone.config_valid(0, &lean, None));
+}

@@ -10,7 +10,6 @@
 //! reported as they are built and whenever a query grows one.
 
 use crate::cell::Cell;
-use crate::collide::World;
 use crate::geom::Joints;
 use crate::render::RoadmapView;
 use crate::solution::Solution;
@@ -334,10 +333,7 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
     }
 
     out.stage("building the collision world");
-    let world = World::new(cell).map_err(|e| e.to_string())?;
-    world.check_homes().map_err(|e| e.to_string())?;
-    out.stage("building the problem (IK and collision check of every configuration)");
-    let mut problem = Problem::build_checked(cell, Some(&world)).map_err(|e| e.to_string())?;
+    let crate::solve::pipeline::Prepared { world, mut problem, note } = crate::solve::pipeline::prepare(cell)?;
     let display = Problem::build_checked(cell, Some(&world)).map_err(|e| e.to_string())?;
     let params = RoadmapParams { seed: s.seed, ..RoadmapParams::default() };
     let mut maps = Vec::with_capacity(cell.robots.len());
@@ -373,7 +369,7 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
     out.stage("solving and planning (steps 1–3)");
     let popts = PipelineOptions { solver: req.solver, seconds: s.seconds, ..PipelineOptions::default() };
     let outcome = with_relay(out, cell, &display, weights, Some(&planner), req.threads, |opts| pipeline::run(&mut problem, &world, &planner, weights, &stop, opts, &popts)).map_err(|e| e.to_string())?;
-    let mut warnings = Vec::new();
+    let mut warnings: Vec<String> = note.into_iter().collect();
     if let Some(dir) = &req.cache_dir {
         if let Err(e) = planner.save_changed(dir) {
             warnings.push(format!("the roadmap cache could not be written: {e}"));

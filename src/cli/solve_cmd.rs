@@ -130,14 +130,14 @@ pub(crate) struct Planned {
 /// configurations, roadmaps (cached on disk), iterated solve/check/plan; exit 1 when a
 /// segment cannot be planned around the obstacles.
 pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64) -> Result<Planned, CliError> {
-    use crate::collide::World;
     use crate::solve::output::solution_with_paths;
     use crate::solve::pipeline::{self, PipelineOptions};
     use crate::solve::plan::{default_cache_dir, Planner, QueryLimits, RoadmapParams};
     let name = a.cell.display().to_string();
-    let world = World::new(cell).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
-    world.check_homes().map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
-    let mut problem = Problem::build_checked(cell, Some(&world)).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let pipeline::Prepared { world, mut problem, note } = pipeline::prepare(cell).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    if let Some(note) = note {
+        eprintln!("warning: {note}");
+    }
     let cache = default_cache_dir();
     let params = RoadmapParams { seed, ..RoadmapParams::default() };
     let (planner, cached) = Planner::new(cell, &world, &params, QueryLimits::default(), Some(&cache)).map_err(|e| CliError::failed(format!("{name}: {e}")))?;

@@ -119,6 +119,7 @@ mod error;
 mod gjk;
 mod home;
 mod narrow;
+mod neighbours;
 mod obstacles;
 mod options;
 #[cfg(test)]

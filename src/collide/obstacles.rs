@@ -168,9 +168,12 @@ impl ObstacleGeom {
 }
 
 impl PlacedObstacles {
-    /// Every obstacle of `geoms` in the frame `base`.
-    pub fn new(geoms: &[ObstacleGeom], base: &Pose) -> PlacedObstacles {
-        let placed: Vec<PlacedObstacle> = geoms.iter().map(|g| g.placed_in(base)).collect();
+    /// Every obstacle of `geoms` in the frame `base`, those `skip` names placed a
+    /// thousand kilometres away, where no bound ever lets a test reach them (a robot's
+    /// own pieces among the neighbours-at-home obstacles; indices stay those of `geoms`).
+    pub fn new_skipping(geoms: &[ObstacleGeom], base: &Pose, skip: impl Fn(usize) -> bool) -> PlacedObstacles {
+        let away = base.mul(&Pose::from_translation(glam::DVec3::new(1e6, 1e6, 1e6)));
+        let placed: Vec<PlacedObstacle> = geoms.iter().enumerate().map(|(k, g)| g.placed_in(if skip(k) { &away } else { base })).collect();
         let boxes: Vec<(Vec3, Vec3)> = placed.iter().map(|p| (p.aabb_center, p.aabb_half)).collect();
         PlacedObstacles { aabbs: AabbSoa::new(&boxes), placed }
     }

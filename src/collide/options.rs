@@ -55,6 +55,10 @@ pub struct CollideOptions {
     /// primitive pairs (slower; same answers up to rounding at the margin; for
     /// cross-checks).
     pub parry_narrow_phase: bool,
+    /// Every other robot at its home configuration is an obstacle of each robot
+    /// (planning: `takt solve`, the app; see `neighbours.rs`). Off by default, so
+    /// `takt check` and the plain queries see the cell's obstacles only.
+    pub neighbour_homes: bool,
 }
 
 impl Default for CollideOptions {
@@ -68,6 +72,7 @@ impl Default for CollideOptions {
             tool: true,
             gun_obstacles: true,
             parry_narrow_phase: false,
+            neighbour_homes: false,
         }
     }
 }

@@ -51,6 +51,13 @@ impl World {
         World::with_options(cell, CollideOptions::default())
     }
 
+    /// The collision world that planning uses: the default options, and every other
+    /// robot at its home as an obstacle of each robot
+    /// ([`CollideOptions::neighbour_homes`]).
+    pub fn for_planning(cell: &Cell) -> Result<World, CollideError> {
+        World::with_options(cell, CollideOptions { neighbour_homes: true, ..CollideOptions::default() })
+    }
+
     /// The collision world of `cell` with other tool dimensions or resolution. The
     /// safety margin and the approach corridor come from the cell's settings
     /// (`safety_margin`, `approach_radius`, `approach_depth`).
@@ -63,9 +70,19 @@ impl World {
             }
         }
         let (margin, corridor) = (s.safety_margin, CorridorSize { radius: s.approach_radius, depth: s.approach_depth });
-        let obstacles = cell.obstacles.iter().enumerate().map(|(k, o)| ObstacleGeom::new(k, o)).collect::<Result<Vec<_>, _>>()?;
+        let mut obstacles = cell.obstacles.iter().enumerate().map(|(k, o)| ObstacleGeom::new(k, o)).collect::<Result<Vec<_>, _>>()?;
+        // Which robot an obstacle is (a neighbour at home), `None` for the cell's own.
+        let mut owner: Vec<Option<usize>> = vec![None; obstacles.len()];
+        if options.neighbour_homes && cell.robots.len() > 1 {
+            for (ri, r) in cell.robots.iter().enumerate() {
+                for o in super::neighbours::home_obstacles(r, &options) {
+                    obstacles.push(ObstacleGeom::new(obstacles.len(), &o)?);
+                    owner.push(Some(ri));
+                }
+            }
+        }
         let mut robots = Vec::with_capacity(cell.robots.len());
-        for r in &cell.robots {
+        for (ri, r) in cell.robots.iter().enumerate() {
             for (what, pose) in [("base", &r.base), ("tool", &r.tool)] {
                 if !pose.is_finite() {
                     return Err(CollideError::BadPose { robot: r.name.clone(), what });
@@ -81,7 +98,7 @@ impl World {
                 tool: r.tool,
                 home: r.home,
                 shapes,
-                placed: PlacedObstacles::new(&obstacles, &r.base),
+                placed: PlacedObstacles::new_skipping(&obstacles, &r.base, |k| owner[k] == Some(ri)),
                 targets: cell.targets.iter().map(|t| ApproachAxis { point: to_base.transform_point(t.pose.translation), axis: (to_base.rotation * t.pose.z_axis()).normalize() }).collect(),
                 cert: None,
             });

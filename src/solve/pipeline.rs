@@ -226,3 +226,37 @@ pub fn path_time(problem: &Problem, r: usize, a: &Joints, via: &[Joints], b: &Jo
 pub fn edge_cost(problem: &Problem, r: usize, a: NodeId, b: NodeId) -> f64 {
     problem.instance.cost.cost(r, a, b)
 }
+
+/// The collision world and problem a solve plans with: neighbours at home as obstacles
+/// ([`World::for_planning`]) when the cell allows it, else the cell's obstacles only —
+/// when some robot's home lies within the margin of a neighbour's, or a target can only
+/// be reached inside a neighbour's home volume — with a note saying why (the robots may
+/// then meet a neighbour at home, which the coordination reports).
+pub struct Prepared {
+    /// The world to plan in.
+    pub world: World,
+    /// The problem built with it (configurations colliding at their target left out).
+    pub problem: Problem,
+    /// Why the neighbours at home are not obstacles, when they are not.
+    pub note: Option<String>,
+}
+
+/// Builds the [`Prepared`] world and problem of `cell`; `Err` is bad input (a home in
+/// collision, no robot for a target) even without the neighbours.
+pub fn prepare(cell: &crate::cell::Cell) -> Result<Prepared, String> {
+    let planning = World::for_planning(cell).map_err(|e| e.to_string()).and_then(|w| {
+        w.check_homes().map_err(|e| e.to_string())?;
+        let problem = Problem::build_checked(cell, Some(&w)).map_err(|e| e.to_string())?;
+        Ok((w, problem))
+    });
+    match planning {
+        Ok((world, problem)) => Ok(Prepared { world, problem, note: None }),
+        Err(why) => {
+            let world = World::new(cell).map_err(|e| e.to_string())?;
+            world.check_homes().map_err(|e| e.to_string())?;
+            let problem = Problem::build_checked(cell, Some(&world)).map_err(|e| e.to_string())?;
+            let note = if cell.robots.len() > 1 { Some(format!("paths are not planned around the neighbours at home ({why})")) } else { None };
+            Ok(Prepared { world, problem, note })
+        }
+    }
+}

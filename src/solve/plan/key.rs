@@ -88,9 +88,10 @@ const KEY_VERSION: u64 = 2;
 /// version, the robot model (name, joint limits, speeds and accelerations, kinematic chain and
 /// collision geometry), its base and tool poses, the motion-time metric, every
 /// obstacle's shape and pose (mesh triangles included), the safety margin, the approach
-/// corridor, the collision options in use by `world`, and every sampling parameter with
-/// the seed. Targets,
-/// homes and the other robots are not part of it: a roadmap does not depend on them.
+/// corridor, the collision options in use by `world` (with `neighbour_homes`, every other
+/// robot's model, base, tool and home), and every sampling parameter with
+/// the seed. Targets and the robot's own home are not part of it: a roadmap does not
+/// depend on them (nor on the other robots without `neighbour_homes`).
 pub fn roadmap_key(cell: &Cell, world: &World, robot: usize, params: &RoadmapParams) -> Result<u64, PlanError> {
     let r = cell.robots.get(robot).ok_or(PlanError::UnknownRobot { index: robot, count: cell.robots.len() })?;
     let mut h = Fnv1a::new();
@@ -113,7 +114,19 @@ pub fn roadmap_key(cell: &Cell, world: &World, robot: usize, params: &RoadmapPar
     for v in [o.tool_radius, o.tool_standoff, o.tip_radius, o.resolution, o.self_margin] {
         h.write_f64(v);
     }
-    h.write(&[u8::from(o.tool), u8::from(o.gun_obstacles)]);
+    h.write(&[u8::from(o.tool), u8::from(o.gun_obstacles), u8::from(o.neighbour_homes)]);
+    if o.neighbour_homes {
+        // The other robots at home are obstacles of this one.
+        for (k, other) in cell.robots.iter().enumerate().filter(|(k, _)| *k != robot) {
+            h.write_usize(k);
+            hash_model(&mut h, &other.model);
+            h.write_pose(&other.base);
+            h.write_pose(&other.tool);
+            for v in other.home {
+                h.write_f64(v);
+            }
+        }
+    }
     h.write_usize(params.nodes);
     h.write_usize(params.k);
     h.write_f64(params.gaussian_share);
