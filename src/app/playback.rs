@@ -76,6 +76,12 @@ impl Timeline {
             let mut spans = Vec::new();
             let mut t = 0.0;
             let mut prev = path.path.first().map(|p| p.joints).unwrap_or(robot.home);
+            // A wait at the first point (home) comes before the first motion: the robot
+            // holds at home until its zones are granted.
+            if let Some(first) = path.path.first().filter(|p| p.wait > 0.0) {
+                spans.push(Span { start: 0.0, end: first.wait, activity: Activity::Wait, from: prev, to: prev, target: None });
+                t = first.wait;
+            }
             for p in path.path.iter().skip(1) {
                 let target = match &p.kind {
                     PointKind::Target(id) => Some(id.clone()),
@@ -238,6 +244,21 @@ mod tests {
         assert_eq!(tl.robots[1].pose(1.0), cell.robots[1].home);
         // Home again at the end.
         assert_eq!(r0.pose(10.0), cell.robots[0].home);
+    }
+
+    /// A robot that waits at home for its zones starts moving only after the wait, and
+    /// the cycle includes it (the solution's busy time does).
+    #[test]
+    fn a_wait_at_home_comes_before_the_first_motion() {
+        let cell = crate::cell::demo::load("p1").unwrap();
+        let mut sol = one_robot_solution(&cell);
+        sol.robots[0].path[0].wait = 3.0;
+        let tl = Timeline::new(&cell, &sol).unwrap();
+        assert!((tl.cycle - 5.0).abs() < 1e-12, "{}", tl.cycle);
+        let r0 = &tl.robots[0];
+        assert_eq!(r0.span_at(1.0).unwrap().activity, Activity::Wait);
+        assert_eq!(r0.pose(2.9), cell.robots[0].home);
+        assert_eq!(r0.span_at(3.5).unwrap().activity, Activity::Motion);
     }
 
     #[test]
