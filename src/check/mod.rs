@@ -68,9 +68,9 @@
 //!    [warning](CheckReport::warnings): the solution is valid (a `--no-plan` solve that
 //!    happens to be clear).
 //! 10. **Robot pairs, zones and the nominal timeline** (`robots.rs`, its own
-//!    dense sampling): stretches of two robots that hold no common zone never come
-//!    closer than the margin, the zone order cannot deadlock, the planned waits follow
-//!    the interlocks.
+//!     dense sampling): stretches of two robots that hold no common zone never come
+//!     closer than the margin, the zone order cannot deadlock, the planned waits follow
+//!     the interlocks.
 //!
 //! The name of the cell in the solution differing from the cell's is a warning: the
 //! robots and targets decide whether the solution fits the cell.

@@ -93,7 +93,7 @@ fn point_label(path: &[PathPoint], i: usize) -> String {
 }
 
 fn element_label(path: &[PathPoint], e: usize) -> String {
-    if e % 2 == 0 {
+    if e.is_multiple_of(2) {
         format!("at {}", point_label(path, e / 2))
     } else {
         format!("on {} → {}", point_label(path, e / 2), point_label(path, e / 2 + 1))

@@ -23,8 +23,11 @@ pub fn signal(zones: &[Interlock], zone: &str, io_base: u32) -> Option<u32> {
     zones.iter().position(|z| z.zone == zone).map(|k| io_base.saturating_add(k as u32))
 }
 
+/// Zones with their I/O numbers: `(zone, n)`.
+pub type Signals = Vec<(String, u32)>;
+
 /// The handshakes of one path point: `(zone, n)` released, then acquired.
-pub fn handshakes(zones: &[Interlock], p: &PathPoint, io_base: u32) -> (Vec<(String, u32)>, Vec<(String, u32)>) {
+pub fn handshakes(zones: &[Interlock], p: &PathPoint, io_base: u32) -> (Signals, Signals) {
     let pick = |list: &[String]| list.iter().filter_map(|z| signal(zones, z, io_base).map(|n| (z.clone(), n))).collect::<Vec<_>>();
     (pick(&p.release), pick(&p.acquire))
 }

@@ -211,7 +211,7 @@ pub struct RobotJob<'a> {
 impl RobotJob<'_> {
     /// The handshakes at path point `i`: `(zone, I/O number)` released, then acquired
     /// ([`interlocks`]).
-    pub fn handshakes(&self, i: usize, opts: &ExportOptions) -> (Vec<(String, u32)>, Vec<(String, u32)>) {
+    pub fn handshakes(&self, i: usize, opts: &ExportOptions) -> (interlocks::Signals, interlocks::Signals) {
         self.path.path.get(i).map_or_else(Default::default, |p| interlocks::handshakes(self.zones, p, opts.io_base))
     }
 

@@ -30,7 +30,7 @@ impl PathView<'_> {
 
     /// The joint segment of element `e` (a point is the segment `q → q`).
     pub fn span(&self, e: usize) -> (&Joints, &Joints) {
-        if e % 2 == 0 {
+        if e.is_multiple_of(2) {
             (&self.points[e / 2], &self.points[e / 2])
         } else {
             (&self.points[e / 2], &self.points[e / 2 + 1])

@@ -98,7 +98,7 @@ fn element_label(name: &str, path: &[PathPoint], e: usize) -> String {
         Some(PointKind::Target(id)) => format!("path[{i}] (target {id})"),
         _ => format!("path[{i}]"),
     };
-    if e % 2 == 0 {
+    if e.is_multiple_of(2) {
         format!("robot {name} at {}", label(e / 2))
     } else {
         format!("robot {name} on {} -> {}", label(e / 2), label(e / 2 + 1))
