@@ -40,7 +40,7 @@ pub fn run(a: &CoordArgs) -> Result<(), CliError> {
     }
     let mut md = String::new();
     let _ = writeln!(md, "# Robot–robot coordination: off / post / aware on one plan per cell\n");
-    let _ = writeln!(md, "`takt bench coordination --seconds {} --cells {} --seed {}` (each cell solved once, robots planned alone; the modes applied to that plan; `check` is `takt check`'s verdict).\n", a.seconds, a.cells, a.seed);
+    let _ = writeln!(md, "`takt bench coordination --seconds {} --cells {} --seed {}` (each cell solved once, each robot planned around the neighbours at home where the cell allows it; the modes applied to that plan; `check` is `takt check`'s verdict).\n", a.seconds, a.cells, a.seed);
     let _ = writeln!(md, "| cell | mode | cycle alone s | cycle s | total wait s | zones | conflict pairs | unresolved | collision_free | check | robot–robot errors | coord s | check s |");
     let _ = writeln!(md, "|---|---|---:|---:|---:|---:|---:|---:|---|---|---:|---:|---:|");
     for name in a.cells.split(',').map(str::trim).filter(|s| !s.is_empty()) {
