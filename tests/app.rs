@@ -329,9 +329,9 @@ fn a_full_run_with_paths_shows_the_roadmap_plays_back_and_exports() {
     step_until(&mut h, Duration::from_secs(180), |a| !a.is_solving());
     assert!(h.state().error().is_none(), "{:?}", h.state().error());
     let sol = h.state().solution().expect("a solution").clone();
-    // Every segment is clear of the obstacles; robots planned alone may still reach into
-    // a neighbour standing at home, which no interlock zone can resolve (then the
-    // solution says so and is not collision-free).
+    // Every segment is clear of the obstacles; a robot may still reach into a neighbour
+    // standing at home where planning could not avoid it, which no interlock zone can
+    // resolve (then the solution says so and is not collision-free).
     assert!(sol.collision_free || sol.solver.planned_segments.is_some(), "every segment checked");
     assert!(h.query_all_by_label_contains("collision-free").next().is_some());
 

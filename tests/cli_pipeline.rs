@@ -16,7 +16,8 @@ fn solve_and_check(cell: &str, dir: &Path, cache: &Path, name: &str) -> Solution
 }
 
 /// A solve whose paths are clear of the obstacles, but whose robots may reach into a
-/// neighbour standing at home (no zone can separate that; robots are planned alone):
+/// neighbour standing at home (no zone can separate that; planning avoids the
+/// neighbours at home only where the cell allows it):
 /// then check's only errors are robot–robot ones and the file does not claim
 /// `collision_free`.
 fn solve_and_check_obstacles(cell: &str, dir: &Path, cache: &Path, name: &str) -> Solution {

@@ -43,7 +43,8 @@ pub enum Coordination {
     /// Interference ignored (the paper's setting): no zones; the solution is
     /// `collision_free` only if no robot pair can interfere at all.
     Off,
-    /// Every robot planned alone, then zones and waits added.
+    /// Every robot planned on its own (around the neighbours at home), then zones and
+    /// waits added.
     Post,
     /// Waits in the objective. At present: `post`, then the grant priority at equal
     /// request times chosen among the robot order, the longest robot first and
