@@ -91,7 +91,7 @@ pub fn fit_links(links: &mut [Link], steps: &[ChainStep], options: &FitOptions, 
     let mut reports = Vec::new();
     for ((k, fits), c) in jobs.iter().zip(count) {
         let fit = &fits[c - 1];
-        links[*k].collision.extend(fit.pieces.iter().map(box_geometry));
+        links[*k].collision.extend(fit.pieces.iter().map(piece_geometry));
         reports.push(report(&links[*k].name, fit));
     }
     Ok(reports)
@@ -102,7 +102,7 @@ pub fn fit_links(links: &mut [Link], steps: &[ChainStep], options: &FitOptions, 
 pub const DEFAULT_BOX_BUDGET: usize = 28;
 
 /// The report of a fit.
-pub fn report(link: &str, fit: &LinkFit) -> LinkCollisionReport {
+fn report(link: &str, fit: &LinkFit) -> LinkCollisionReport {
     LinkCollisionReport {
         link: link.to_string(),
         pieces: fit.pieces.len(),
@@ -115,13 +115,13 @@ pub fn report(link: &str, fit: &LinkFit) -> LinkCollisionReport {
 
 /// A fitted piece as link geometry (URDF cylinders run along their z axis, as the
 /// piece's).
-pub fn box_geometry(b: &FitBox) -> LinkGeometry {
+fn piece_geometry(b: &FitBox) -> LinkGeometry {
     let shape = if b.round { Shape::Cylinder { radius: b.half.x, length: 2.0 * b.half.z } } else { Shape::Box { half_extents: b.half } };
     LinkGeometry { origin: Pose::new(b.axes, b.center), shape, color: None }
 }
 
 /// All mesh entries of a link in one vertex/triangle list, in the link frame.
-pub fn merged_in_link_frame(meshes: &[LinkGeometry]) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+fn merged_in_link_frame(meshes: &[LinkGeometry]) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
     for g in meshes {

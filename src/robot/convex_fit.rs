@@ -89,13 +89,6 @@ pub struct LinkFit {
     pub worst_outside: f64,
 }
 
-impl LinkFit {
-    /// Volume of the model beyond the mesh as a share of the mesh (closed meshes).
-    pub fn over_coverage(&self) -> Option<f64> {
-        self.mesh_volume.filter(|v| *v > 0.0).map(|v| self.model_volume / v - 1.0)
-    }
-}
-
 type Tri = [Vec3; 3];
 
 /// A part of the mesh in one cell and its hull.

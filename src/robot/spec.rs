@@ -122,7 +122,7 @@ pub struct RobotSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<[f32; 3]>,
     /// How the URDF's collision meshes become the collision model: `fit` (default, a
-    /// conservative convex fit of each link's meshes) or `convex` (each mesh already is
+    /// conservative fit of oriented boxes around each link's meshes) or `convex` (each mesh already is
     /// one convex piece).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub collision_meshes: Option<CollisionMeshes>,
@@ -180,7 +180,7 @@ impl RobotSpec {
             if collision_fit.is_empty() {
                 "as the URDF gives it".into()
             } else {
-                "collision: a conservative convex fit of the URDF's collision meshes".into()
+                "collision: boxes fitted around the URDF's collision meshes (every vertex inside)".into()
             }
         });
         let positive = |name: &str, v: Option<[f64; 6]>, unit: &str| -> Result<Option<[f64; 6]>, RobotError> {
