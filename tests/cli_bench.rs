@@ -86,7 +86,7 @@ fn demo_cells_are_written_and_solved() {
     let out = takt(&["demo", "--list"]);
     assert!(out.status.success());
     let list = String::from_utf8_lossy(&out.stdout);
-    for name in ["p1", "p2", "p3", "p4", "panel245"] {
+    for name in ["p1", "p2", "p3", "p4", "panel245", "shared2"] {
         assert!(list.contains(name), "{list}");
     }
     let cell = dir.path().join("p1.cell.json");

@@ -65,6 +65,33 @@ fn solutions_pass_check_and_roadmaps_are_reused() {
 }
 
 #[test]
+fn aware_is_never_worse_than_post_from_the_same_plan_and_passes_check() {
+    // With an iteration limit both runs plan the same cell to the same plan; `aware`
+    // only keeps changes that lower the coordinated objective.
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let cell = dir.path().join("shared2.cell.json");
+    assert!(takt(&["demo", "shared2", "--out", cell.to_str().unwrap()], &cache).status.success());
+    let cell = cell.to_str().unwrap();
+    let mut objective = Vec::new();
+    for mode in ["post", "aware"] {
+        let sol = dir.path().join(format!("{mode}.json"));
+        let out = takt(&["solve", cell, "--iterations", "400", "--threads", "1", "--coordination", mode, "--out", sol.to_str().unwrap()], &cache);
+        assert!(out.status.success(), "{mode}: {}", String::from_utf8_lossy(&out.stderr));
+        let check = takt(&["check", cell, sol.to_str().unwrap(), "--json"], &cache);
+        let v: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
+        assert_eq!(v["valid"], true, "{mode}: {v}");
+        let s = Solution::load(&sol).unwrap();
+        assert!(s.collision_free, "{mode}");
+        objective.push(s.objective);
+        if mode == "aware" {
+            assert!(String::from_utf8_lossy(&out.stdout).contains("aware search: "), "{}", String::from_utf8_lossy(&out.stdout));
+        }
+    }
+    assert!(objective[1] <= objective[0] + 1e-9, "aware {} vs post {}", objective[1], objective[0]);
+}
+
+#[test]
 fn post_coordination_of_two_robots_passes_check() {
     let dir = tempfile::tempdir().unwrap();
     let cache = dir.path().join("cache");

@@ -8,6 +8,9 @@ writes, next to this script:
 - p1.cell.json … p4.cell.json: spot-welding stations on a car body-in-white (BIW)
   with the paper's problem sizes (Touzani et al., RA-L 2021: 10, 20, 30 targets for
   3 robots and 50 targets for 6 robots, FANUC R-2000iC/165F);
+- shared2.cell.json: two robots facing each other across one welding table, 8 of its
+  16 spots in the middle where both may weld (robot–robot coordination decides the
+  cycle);
 - panel245.cell.json: the RoboTSP "Airbus panel" (245 drilling targets as rays,
   Suárez-Ruiz et al., ICRA 2018, BSD-3-Clause), read from
   ../shared/bench/robotsp/airbus_panel_targets_245.csv (relative to the repository
@@ -566,6 +569,62 @@ def panel245():
     }
 
 
+# --------------------------------------------------------------------------- shared2
+
+SHARED_Y = 1800.0  # |y| of the two bases, facing each other across the table
+TABLE_TOP = 880.0
+SHARED_PROCESS = 0.5  # s per spot (squeeze and weld)
+
+
+def shared2():
+    """Two robots facing each other across one welding table: a row of 4 spots only
+    the near robot may do on each side, and a seam of 8 spots along the middle both
+    may do — where the robots meet: who welds which part of the seam when decides the
+    cycle."""
+    side = (-450.0, -150.0, 150.0, 450.0)
+    middle = tuple(-525.0 + 150.0 * k for k in range(8))
+    rows = [(-500.0, ["R1"], side), (0.0, None, middle), (500.0, ["R2"], side)]
+    targets = []
+    for y, robots, xs in rows:
+        for x in xs:
+            t = {
+                "id": f"S{len(targets) + 1:02d}",
+                "xyz": nums([x, y, TABLE_TOP + STANDOFF], 1),
+                "wpr": nums(frame_wpr([0.0, 0.0, -1.0], [1.0, 0.0, 0.0]), 3),
+                "process_time": SHARED_PROCESS,
+                "spin_step": SPIN,
+            }
+            if robots:
+                t["robots"] = robots
+            targets.append(t)
+    base = lambda name, side: {
+        "name": name,
+        "model": MODEL,
+        "base": {"xyz": [0, num(side * SHARED_Y, 1), 0], "wpr": [0, 0, 90 if side < 0 else -90]},
+        "home": list(HOME),
+        "tool": GUN,
+    }
+    return {
+        "format": "takt-cell/1",
+        "name": "Shared table: 16 spot welds, 2 robots facing each other",
+        "meta": {
+            "description": "Two FANUC R-2000iC/165F facing each other across one welding table: 4 spots only R1 "
+            "may do, 4 only R2, a seam of 8 along the middle both may do; where the two meet, coordination decides the cycle",
+            "generated_by": SOURCE,
+            "robot_layout": f"R1 at y = {-SHARED_Y:g} facing +y, R2 at y = {SHARED_Y:g} facing −y; servo "
+            "spot-welding gun, TCP 450 mm along the flange z",
+            "units": "mm, deg; wpr = FANUC W,P,R; target z = gun approach direction (down, into the sheet)",
+        },
+        "robots": [base("R1", -1), base("R2", 1)],
+        "targets": targets,
+        "obstacles": [
+            box("table_top", [0, 0, TABLE_TOP - 20], [1400, 1500, 40]),
+            box("table_frame", [0, 0, (TABLE_TOP - 40) / 2], [1000, 1100, TABLE_TOP - 40]),
+        ],
+        "settings": dict(SETTINGS, seconds=10),
+    }
+
+
 # --------------------------------------------------------------------------- output
 
 
@@ -597,7 +656,7 @@ def dumps(cell):
     return "\n".join(lines) + "\n"
 
 
-CELLS = {"p1": p1, "p2": p2, "p3": p3, "p4": p4, "panel245": panel245}
+CELLS = {"p1": p1, "p2": p2, "p3": p3, "p4": p4, "panel245": panel245, "shared2": shared2}
 
 
 def main():

@@ -366,28 +366,29 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
         maps.push(map);
     }
     let planner = Planner::from_roadmaps(&world, maps, QueryLimits::default());
-    out.stage("solving and planning (steps 1–3)");
+    out.stage("solving and planning (steps 1–3), then coordinating the robots");
     let popts = PipelineOptions { solver: req.solver, seconds: s.seconds, ..PipelineOptions::default() };
-    let outcome = with_relay(out, cell, &display, weights, Some(&planner), req.threads, |opts| pipeline::run(&mut problem, &world, &planner, weights, &stop, opts, &popts)).map_err(|e| e.to_string())?;
+    let build = |problem: &Problem, outcome: &pipeline::PipelineResult| {
+        let info = crate::solution::SolverInfo { roadmaps_from_cache: Some(from_cache), planned_segments: Some(outcome.edges_planned), ..solver_info(req.solver, s.seed, &outcome.result) };
+        solution_with_paths(cell, problem, &outcome.result.plan, weights, info, &|r, a, b| outcome.via(r, a, b), true)
+    };
+    let done = with_relay(out, cell, &display, weights, Some(&planner), req.threads, |opts| {
+        crate::solve::entry::plan_and_coordinate(cell, &world, &mut problem, &planner, weights, &stop, opts, &popts, crate::solve::coord::Coordination::default(), &build)
+    })?;
     let mut warnings: Vec<String> = note.into_iter().collect();
     if let Some(dir) = &req.cache_dir {
         if let Err(e) = planner.save_changed(dir) {
             warnings.push(format!("the roadmap cache could not be written: {e}"));
         }
     }
-    if !outcome.collision_free() {
-        let list: Vec<String> = outcome.failed.iter().map(|&(r, _, _)| cell.robots[r].name.clone()).collect();
+    if !done.outcome.collision_free() {
+        let list: Vec<String> = done.outcome.failed.iter().map(|&(r, _, _)| cell.robots[r].name.clone()).collect();
         warnings.push(format!("{} segment(s) could not be planned collision-free (robots {})", list.len(), list.join(", ")));
     }
-    let result = &outcome.result;
-    let via = |r: usize, a, b| outcome.via(r, a, b);
-    let info = crate::solution::SolverInfo { roadmaps_from_cache: Some(from_cache), planned_segments: Some(outcome.edges_planned), ..solver_info(req.solver, s.seed, result) };
-    let mut solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, outcome.collision_free());
-    out.stage("coordinating the robots (zones and waits)");
-    let coord = crate::solve::coord::coordinate(cell, &world, &mut solution, crate::solve::coord::Coordination::default())?;
-    if !coord.unresolved.is_empty() {
-        warnings.push(format!("{} robot–robot conflict(s) with a neighbour at home: not collision-free", coord.unresolved.len()));
+    if !done.coord.unresolved.is_empty() {
+        warnings.push(format!("{} robot–robot conflict(s) with a neighbour at home: not collision-free", done.coord.unresolved.len()));
     }
+    let solution = done.solution;
     let roadmaps = planner
         .into_roadmaps()
         .iter()

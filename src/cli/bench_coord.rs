@@ -1,10 +1,10 @@
-//! `takt bench coordination`: per cell, one plan of every robot alone (steps 1–3), then
-//! the coordination modes `off`, `post` and `aware` applied to that same plan: cycle
-//! time alone and coordinated, total planned wait, zones, unresolved conflicts,
+//! `takt bench coordination`: per cell, one plan of every robot alone (steps 1–3)
+//! coordinated `off` and `post`, and one `aware` run (plan, then the interference-aware
+//! search) with the same budget: cycle time alone and coordinated, total planned wait, zones, unresolved conflicts,
 //! `collision_free`, and the verdict of `takt check` (its own code) on each. A Markdown
 //! table on stdout and in `benches/results/coordination.md` (or `--out`).
 
-use super::solve_cmd::{planned, Planned, SolveArgs};
+use super::solve_cmd::{planned, SolveArgs};
 use super::{out, CliError};
 use crate::solve::coord::{coordinate, Coordination};
 use crate::solve::sequence::SolverKind;
@@ -39,8 +39,9 @@ pub fn run(a: &CoordArgs) -> Result<(), CliError> {
         return Err(CliError::bad_input(format!("--seconds: {} must be a positive number", a.seconds)));
     }
     let mut md = String::new();
-    let _ = writeln!(md, "# Robot–robot coordination: off / post / aware on one plan per cell\n");
-    let _ = writeln!(md, "`takt bench coordination --seconds {} --cells {} --seed {}` (each cell solved once, each robot planned around the neighbours at home where the cell allows it; the modes applied to that plan; `check` is `takt check`'s verdict).\n", a.seconds, a.cells, a.seed);
+    let mut searches: Vec<String> = Vec::new();
+    let _ = writeln!(md, "# Robot–robot coordination: off / post / aware at equal budget\n");
+    let _ = writeln!(md, "`takt bench coordination --seconds {} --cells {} --seed {}` (per cell: one run planned robot by robot with the whole budget, coordinated `off` and `post`; one `aware` run with the same budget, half planning and half the interference-aware search; each robot planned around the neighbours at home where the cell allows it; `check` is `takt check`'s verdict).\n", a.seconds, a.cells, a.seed);
     let _ = writeln!(md, "| cell | mode | cycle alone s | cycle s | total wait s | zones | conflict pairs | unresolved | collision_free | check | robot–robot errors | coord s | check s |");
     let _ = writeln!(md, "|---|---|---:|---:|---:|---:|---:|---:|---|---|---:|---:|---:|");
     for name in a.cells.split(',').map(str::trim).filter(|s| !s.is_empty()) {
@@ -66,10 +67,18 @@ pub fn run(a: &CoordArgs) -> Result<(), CliError> {
             coordination: "post".into(),
         };
         let weights = Weights { alpha: cell.settings.alpha, beta: cell.settings.beta };
-        let Planned { solution, world, .. } = planned(&args, &cell, SolverKind::Takt, weights, a.seconds, a.seed)?;
-        for mode in [Coordination::Off, Coordination::Post, Coordination::Aware] {
-            let mut sol = solution.clone();
-            let rep = coordinate(&cell, &world, &mut sol, mode).map_err(|e| CliError::failed(format!("{name}: {e}")))?;
+        // off and post: one plan robot by robot with the whole budget, coordinated both
+        // ways; aware: its own run (half the budget planning, half searching).
+        let post = planned(&args, &cell, SolverKind::Takt, weights, a.seconds, a.seed, Coordination::Post)?;
+        let mut off = post.solution.clone();
+        let off_rep = coordinate(&cell, &post.world, &mut off, Coordination::Off).map_err(|e| CliError::failed(format!("{name}: {e}")))?;
+        let aware = planned(&args, &cell, SolverKind::Takt, weights, a.seconds, a.seed, Coordination::Aware)?;
+        let rows = [
+            (Coordination::Off, post.cycle_alone, off, off_rep),
+            (Coordination::Post, post.cycle_alone, post.solution.clone(), post.coord.clone()),
+            (Coordination::Aware, aware.cycle_alone, aware.solution.clone(), aware.coord.clone()),
+        ];
+        for (mode, alone, sol, rep) in rows {
             let t = Instant::now();
             let check = crate::check::check(&cell, &sol);
             let check_s = t.elapsed().as_secs_f64();
@@ -79,7 +88,7 @@ pub fn run(a: &CoordArgs) -> Result<(), CliError> {
                 md,
                 "| {name} | {} | {:.3} | {:.3} | {:.3} | {} | {} | {} | {} | {verdict} | {rr} | {:.2} | {:.2} |",
                 mode.name(),
-                solution.cycle_time,
+                alone,
                 sol.cycle_time,
                 rep.total_wait,
                 rep.zones,
@@ -90,8 +99,14 @@ pub fn run(a: &CoordArgs) -> Result<(), CliError> {
                 check_s
             );
         }
+        for line in aware.header.iter().filter(|l| l.starts_with("aware search")) {
+            searches.push(format!("- {name}: {line}"));
+        }
     }
     let _ = writeln!(md, "\n`robot–robot errors` counts check's lines starting with \"robots\" (at most {} per interfering robot pair, plus one line with the count of the rest).", crate::check::robots::REPORTED_PER_PAIR);
+    if !searches.is_empty() {
+        let _ = writeln!(md, "\n{}", searches.join("\n"));
+    }
     out(md.trim_end());
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| CliError::failed(format!("{}: {e}", dir.display())))?;

@@ -257,7 +257,7 @@ fn build_worlds(s: &Settings, cache: &Path) -> Result<Vec<World>, CliError> {
     let mut worlds = Vec::with_capacity(s.cells.len());
     for (name, cell) in &s.cells {
         let bad = |e: String| CliError::bad_input(format!("{}: {e}", demo::origin(name).display()));
-        let world = World::new(cell).map_err(|e| bad(e.to_string()))?;
+        let world = World::for_planning_alone(cell).map_err(|e| bad(e.to_string()))?;
         world.check_homes().map_err(|e| bad(e.to_string()))?;
         let started = Instant::now();
         let (_, cached) = Planner::new(cell, &world, &roadmap_params(s), QueryLimits::default(), Some(cache)).map_err(|e| CliError::failed(format!("{name}: {e}")))?;

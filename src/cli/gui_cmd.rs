@@ -9,7 +9,7 @@ use std::path::PathBuf;
 pub struct GuiArgs {
     /// The cell file to open (default: the built-in demo p4, 50 welds and 6 robots).
     pub cell: Option<PathBuf>,
-    /// Open a built-in demo cell instead (p1, p2, p3, p4, panel245).
+    /// Open a built-in demo cell instead (p1, p2, p3, p4, panel245, shared2).
     #[arg(long, conflicts_with = "cell")]
     pub demo: Option<String>,
     /// Press Run as soon as the window is up.

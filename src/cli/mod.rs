@@ -195,7 +195,7 @@ pub enum Command {
     },
     /// Writes a built-in demo cell (`--list` lists them; p1..p4 are the paper's sizes).
     Demo {
-        /// Demo name (p1, p2, p3, p4, panel245).
+        /// Demo name (p1, p2, p3, p4, panel245, shared2).
         name: Option<String>,
         /// List the demo cells.
         #[arg(long)]

@@ -3,7 +3,7 @@
 
 use super::cell_cmd::load_checked;
 use super::{out, CliError};
-use crate::solve::coord::{coordinate, Coordination};
+use crate::solve::coord::Coordination;
 use crate::solve::output::{solution_from_plan, solver_info};
 use crate::solve::problem::Problem;
 use crate::solve::sequence::{solve, SolverKind, SolverOptions};
@@ -115,24 +115,33 @@ fn finish(a: &SolveArgs, solution: &crate::solution::Solution, header: &[String]
     Ok(())
 }
 
-/// A cell planned robot by robot (steps 1–3), before robot–robot coordination: the
-/// solution, the collision world and the report lines of the run.
+/// A cell planned (steps 1–3) and coordinated: the solution, the collision world, the
+/// coordination report and the report lines of the run.
 pub(crate) struct Planned {
-    /// Every robot's path, clear of obstacles, no zones yet.
+    /// Every robot's path, clear of obstacles, with zones and waits (none for `off`).
     pub solution: crate::solution::Solution,
     /// The cell's collision world.
     pub world: crate::collide::World,
-    /// What the run did (solver, rounds, roadmaps, segments).
+    /// What the coordination stage did.
+    pub coord: crate::solve::coord::CoordReport,
+    /// The cycle time of the plan before coordination (no waits).
+    pub cycle_alone: f64,
+    /// What the run did (solver, rounds, roadmaps, segments, the aware search).
     pub header: Vec<String>,
 }
 
 /// The full pipeline (steps 1–3): collision world, problem without colliding
-/// configurations, roadmaps (cached on disk), iterated solve/check/plan; exit 1 when a
-/// segment cannot be planned around the obstacles.
-pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64) -> Result<Planned, CliError> {
+/// configurations, roadmaps (cached on disk), iterated solve/check/plan, then the
+/// coordination stage (`aware`: the interference-aware search in the rest of the
+/// budget; [`crate::solve::entry`]); exit 1 when a segment cannot be planned around the
+/// obstacles.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64, mode: Coordination) -> Result<Planned, CliError> {
+    use crate::solve::entry::{plan_and_coordinate, Coordinated};
     use crate::solve::output::solution_with_paths;
-    use crate::solve::pipeline::{self, PipelineOptions};
+    use crate::solve::pipeline::{self, PipelineOptions, PipelineResult};
     use crate::solve::plan::{default_cache_dir, Planner, QueryLimits, RoadmapParams};
+    let started = std::time::Instant::now();
     let name = a.cell.display().to_string();
     let pipeline::Prepared { world, mut problem, note } = pipeline::prepare(cell).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
     if let Some(note) = note {
@@ -141,9 +150,15 @@ pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind,
     let cache = default_cache_dir();
     let params = RoadmapParams { seed, ..RoadmapParams::default() };
     let (planner, cached) = Planner::new(cell, &world, &params, QueryLimits::default(), Some(&cache)).map_err(|e| CliError::failed(format!("{name}: {e}")))?;
+    let from_cache = cached.iter().filter(|c| **c).count();
     let popts = PipelineOptions { solver: kind, seconds, ..PipelineOptions::default() };
-    let outcome = with_progress(a, seconds, seed, |stop, opts| pipeline::run(&mut problem, &world, &planner, weights, stop, opts, &popts))
-    .map_err(|e| CliError::failed(format!("{name}: {e}")))?;
+    let build = |problem: &Problem, outcome: &PipelineResult| {
+        let info = crate::solution::SolverInfo { roadmaps_from_cache: Some(from_cache), planned_segments: Some(outcome.edges_planned), ..solver_info(kind, seed, &outcome.result) };
+        solution_with_paths(cell, problem, &outcome.result.plan, weights, info, &|r, x, y| outcome.via(r, x, y), true)
+    };
+    let done = with_progress(a, seconds, seed, |stop, opts| plan_and_coordinate(cell, &world, &mut problem, &planner, weights, stop, opts, &popts, mode, &build))
+        .map_err(|e| CliError::failed(format!("{name}: {e}")))?;
+    let Coordinated { outcome, solution, coord, cycle_alone, search } = done;
     if let Err(e) = planner.save_changed(&cache) {
         eprintln!("warning: the roadmap cache could not be written: {e}");
     }
@@ -156,25 +171,25 @@ pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind,
         return Err(CliError::failed(format!("{name}: no collision-free path found for {} segment(s): {}", list.len(), list.join("; "))));
     }
     let result = &outcome.result;
-    let via = |r: usize, x, y| outcome.via(r, x, y);
-    let from_cache = cached.iter().filter(|c| **c).count();
-    let info = crate::solution::SolverInfo { roadmaps_from_cache: Some(from_cache), planned_segments: Some(outcome.edges_planned), ..solver_info(kind, seed, result) };
-    let solution = solution_with_paths(cell, &problem, &result.plan, weights, info, &via, true);
-    let header = vec![
-        run_header(cell, kind, &format!("{} iterations, {} rounds, {:.1} s, seed {seed}", result.iterations, outcome.rounds, result.seconds)),
+    let mut header = vec![
+        run_header(cell, kind, &format!("{} iterations, {} rounds, {:.1} s, seed {seed}", result.iterations, outcome.rounds, started.elapsed().as_secs_f64())),
         format!("roadmaps: {from_cache} of {} loaded from the cache; {} segments checked, {} planned around obstacles", cell.robots.len(), outcome.edges_checked, outcome.edges_planned),
     ];
-    Ok(Planned { solution, world, header })
+    if let Some(s) = search {
+        let kept = if s.kept.is_empty() { "nothing kept".to_string() } else { format!("kept {}", s.kept.join(", ")) };
+        header.push(format!(
+            "aware search: {} coordinated plans, cycle {:.3} s → {:.3} s, objective {:.4} → {:.4}; {kept}",
+            s.evaluations, s.start_cycle, solution.cycle_time, s.start_objective, solution.objective
+        ));
+    }
+    Ok(Planned { solution, world, coord, cycle_alone, header })
 }
 
-/// The full pipeline, then the robot–robot coordination stage (`mode`), then the file
-/// and the summary.
+/// The full pipeline with the coordination stage (`mode`), then the file and the
+/// summary.
 #[allow(clippy::too_many_arguments)]
 fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64, mode: Coordination) -> Result<(), CliError> {
-    let name = a.cell.display().to_string();
-    let Planned { mut solution, world, mut header } = planned(a, cell, kind, weights, seconds, seed)?;
-    let cycle_alone = solution.cycle_time;
-    let coord = coordinate(cell, &world, &mut solution, mode).map_err(|e| CliError::failed(format!("{name}: {e}")))?;
+    let Planned { solution, coord, cycle_alone, mut header, .. } = planned(a, cell, kind, weights, seconds, seed, mode)?;
     header.push(format!(
             "coordination {}: {} conflicting stretch pairs between {} robot pairs, {} zones, total wait {:.3} s, cycle {:.3} s alone → {:.3} s ({:.2} s)",
             mode.name(),

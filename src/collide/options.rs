@@ -59,7 +59,18 @@ pub struct CollideOptions {
     /// (planning: `takt solve`, the app; see `neighbours.rs`). Off by default, so
     /// `takt check` and the plain queries see the cell's obstacles only.
     pub neighbour_homes: bool,
+    /// Grow the safety margin and the self-collision margin by half the resolution,
+    /// so that a segment whose grid configurations keep the grown margins keeps the
+    /// cell's margins at *every* configuration (between two grid points no point of the
+    /// robot is farther than half a step from one of them). Planning uses it, so that a
+    /// path the solver calls clear is clear for any finer check (`takt check` samples
+    /// every 5 mm with the plain margins); the plain queries and `takt check` do not.
+    pub continuous_margins: bool,
 }
+
+/// The segment resolution of planning (metres): with continuous margins the margins
+/// grow by half of it.
+pub const PLANNING_RESOLUTION: f64 = 0.002;
 
 impl Default for CollideOptions {
     fn default() -> Self {
@@ -73,11 +84,19 @@ impl Default for CollideOptions {
             gun_obstacles: true,
             parry_narrow_phase: false,
             neighbour_homes: false,
+            continuous_margins: false,
         }
     }
 }
 
 impl CollideOptions {
+    /// The options planning uses: [`PLANNING_RESOLUTION`] and
+    /// [`CollideOptions::continuous_margins`], so a path planned clear keeps the cell's
+    /// margins at every configuration, at the cost of a margin grown by only 1 mm.
+    pub fn planning() -> CollideOptions {
+        CollideOptions { resolution: PLANNING_RESOLUTION, continuous_margins: true, ..CollideOptions::default() }
+    }
+
     /// Checks the ranges: radii, stand-off and margins finite and ≥ 0, the resolution
     /// finite and > 0.
     pub fn check(&self) -> Result<(), CollideError> {

@@ -55,7 +55,13 @@ impl World {
     /// robot at its home as an obstacle of each robot
     /// ([`CollideOptions::neighbour_homes`]).
     pub fn for_planning(cell: &Cell) -> Result<World, CollideError> {
-        World::with_options(cell, CollideOptions { neighbour_homes: true, ..CollideOptions::default() })
+        World::with_options(cell, CollideOptions { neighbour_homes: true, ..CollideOptions::planning() })
+    }
+
+    /// The world planning falls back to when the neighbours at home cannot be
+    /// obstacles: the cell's obstacles only, with [`CollideOptions::continuous_margins`].
+    pub fn for_planning_alone(cell: &Cell) -> Result<World, CollideError> {
+        World::with_options(cell, CollideOptions::planning())
     }
 
     /// The collision world of `cell` with other tool dimensions or resolution. The
@@ -69,7 +75,10 @@ impl World {
                 return Err(CollideError::BadOptions(format!("{what} must be a finite number ≥ 0 (found {v} m)")));
             }
         }
-        let (margin, corridor) = (s.safety_margin, CorridorSize { radius: s.approach_radius, depth: s.approach_depth });
+        let mut options = options;
+        let grow = if options.continuous_margins { 0.5 * options.resolution } else { 0.0 };
+        options.self_margin += grow;
+        let (margin, corridor) = (s.safety_margin + grow, CorridorSize { radius: s.approach_radius, depth: s.approach_depth });
         let mut obstacles = cell.obstacles.iter().enumerate().map(|(k, o)| ObstacleGeom::new(k, o)).collect::<Result<Vec<_>, _>>()?;
         // Which robot an obstacle is (a neighbour at home), `None` for the cell's own.
         let mut owner: Vec<Option<usize>> = vec![None; obstacles.len()];

@@ -9,6 +9,7 @@
 
 pub mod configs;
 pub mod coord;
+pub mod entry;
 pub mod eval;
 pub mod instance;
 pub mod output;

@@ -43,9 +43,21 @@ impl EdgePlanner for super::plan::Planner<'_> {
     }
 }
 
+impl EdgePlanner for super::plan::Frugal<'_, '_> {
+    fn plan(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2]) -> Option<(Vec<Joints>, f64)> {
+        super::plan::Frugal::plan(self, robot, a, b, exempt).found()
+    }
+}
+
 /// Cost given to an edge that could not be planned: large enough that the solver avoids
 /// it whenever any alternative exists.
 pub const UNPLANNABLE_COST: f64 = 1.0e4;
+
+/// Default of [`PipelineOptions::repair_rounds`].
+pub const REPAIR_ROUNDS: usize = 4;
+
+/// Solver budget of one such repair round (seconds).
+pub const REPAIR_SECONDS: f64 = 0.5;
 
 /// How one edge of a robot's graph turned out.
 #[derive(Clone, Debug)]
@@ -62,6 +74,7 @@ pub enum EdgeState {
 pub type EdgeKey = (usize, NodeId, NodeId);
 
 /// What the pipeline returns.
+#[derive(Clone)]
 pub struct PipelineResult {
     /// The last solve's result (plan and its evaluation under the final edge costs).
     pub result: SolveResult,
@@ -113,11 +126,14 @@ pub struct PipelineOptions {
     pub first_share: f64,
     /// The whole time budget of the pipeline, seconds.
     pub seconds: f64,
+    /// Most extra rounds after the budget is spent while the plan still has a failed
+    /// edge (short solves that steer around it).
+    pub repair_rounds: usize,
 }
 
 impl Default for PipelineOptions {
     fn default() -> Self {
-        PipelineOptions { solver: SolverKind::Takt, max_rounds: 8, first_share: 0.5, seconds: 10.0 }
+        PipelineOptions { solver: SolverKind::Takt, max_rounds: 8, first_share: 0.5, seconds: 10.0, repair_rounds: REPAIR_ROUNDS }
     }
 }
 
@@ -151,10 +167,35 @@ fn target_of(problem: &Problem, r: usize, n: NodeId) -> Option<usize> {
 /// Runs steps 1–3 on `problem` until its plan is collision-free or the limits are hit.
 /// The edge costs of `problem` are updated in place (planned times, failures).
 pub fn run<P: EdgePlanner>(problem: &mut Problem, world: &World, planner: &P, weights: Weights, stop: &Stop, opts: &SolverOptions, popts: &PipelineOptions) -> Result<PipelineResult, SolveError> {
+    run_from(problem, world, planner, weights, stop, opts, popts, HashMap::new(), (0, 0))
+}
+
+/// [`run`] again after a change of `problem` (targets taken from a robot): the solver
+/// starts from `initial` (a plan feasible for the changed problem), the edges `previous`
+/// decided stay decided (their costs are in `problem` already), and its counts go on.
+#[allow(clippy::too_many_arguments)]
+pub fn resume<P: EdgePlanner>(problem: &mut Problem, world: &World, planner: &P, weights: Weights, stop: &Stop, opts: &SolverOptions, popts: &PipelineOptions, previous: PipelineResult, initial: Plan) -> Result<PipelineResult, SolveError> {
+    let opts = SolverOptions { initial: Some(initial), ..opts.clone() };
+    let counts = (previous.edges_checked, previous.edges_planned);
+    run_from(problem, world, planner, weights, stop, &opts, popts, previous.edges, counts)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_from<P: EdgePlanner>(
+    problem: &mut Problem,
+    world: &World,
+    planner: &P,
+    weights: Weights,
+    stop: &Stop,
+    opts: &SolverOptions,
+    popts: &PipelineOptions,
+    mut edges: HashMap<EdgeKey, EdgeState>,
+    counts: (usize, usize),
+) -> Result<PipelineResult, SolveError> {
     let started = Instant::now();
     let seconds = popts.seconds;
-    let mut edges: HashMap<EdgeKey, EdgeState> = HashMap::new();
-    let (mut edges_checked, mut edges_planned) = (0, 0);
+    let (mut edges_checked, mut edges_planned) = counts;
+    let mut repairs = 0;
     let round_stop = |share: f64| {
         let left = (seconds - started.elapsed().as_secs_f64()).max(0.0);
         let mut s = Stop::after(left * share);
@@ -165,38 +206,20 @@ pub fn run<P: EdgePlanner>(problem: &mut Problem, world: &World, planner: &P, we
     let mut result = solve(popts.solver, &problem.instance, weights, &round_stop(popts.first_share), opts)?;
     let mut rounds = 1;
     loop {
-        // Step 3 on every edge of the plan not decided yet, in parallel.
-        let todo: Vec<EdgeKey> = plan_edges(&result.plan).into_iter().filter(|k| !edges.contains_key(k)).collect();
-        let decide = |&(r, a, b): &EdgeKey| {
-            let costs = &problem.instance.cost;
-            let (qa, qb) = (*costs.joints(r, a), *costs.joints(r, b));
-            let exempt = [target_of(problem, r, a), target_of(problem, r, b)];
-            if world.segment_valid(r, &qa, &qb, exempt) {
-                return ((r, a, b), EdgeState::Straight, None);
-            }
-            match planner.plan(r, &qa, &qb, exempt) {
-                Some((via, time)) => ((r, a, b), EdgeState::Planned(via), Some(time)),
-                None => ((r, a, b), EdgeState::Failed, Some(UNPLANNABLE_COST)),
-            }
-        };
-        // Roadmaps grow while planning; with an iteration limit the edges are planned in
-        // order so that a run is reproducible, otherwise in parallel.
-        let decided: Vec<(EdgeKey, EdgeState, Option<f64>)> =
-            if stop.max_iterations.is_some() { todo.iter().map(decide).collect() } else { todo.par_iter().map(decide).collect() };
-        edges_checked += decided.len();
+        let (decided, changed) = decide_edges(problem, world, planner, &result.plan, &mut edges, stop.max_iterations.is_some());
+        edges_checked += decided;
+        edges_planned += changed;
         planner.round_done();
-        let mut changed = false;
-        for (k, state, cost) in decided {
-            if let Some(c) = cost {
-                problem.instance.cost.set_override(k.0, k.1, k.2, c);
-                changed = true;
-                edges_planned += 1;
-            }
-            edges.insert(k, state);
-        }
-        let failed: Vec<EdgeKey> = plan_edges(&result.plan).into_iter().filter(|k| matches!(edges.get(k), Some(EdgeState::Failed))).collect();
+        let changed = changed > 0;
+        penalise_dead_ends(problem, &edges);
+        calibrate_unplanned(problem, &edges);
+        let failed = failed_edges(&result.plan, &edges);
         let out_of_time = stop.reached(0) || started.elapsed().as_secs_f64() >= seconds;
-        if !changed || rounds > popts.max_rounds || out_of_time {
+        let cancelled = stop.cancel.as_ref().is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+        // Out of time with a failed edge in the plan: a few short repair rounds (over
+        // the budget, bounded) rather than a plan that cannot run.
+        let repairing = out_of_time && !failed.is_empty() && !cancelled && repairs < popts.repair_rounds;
+        if !changed || (rounds > popts.max_rounds && !repairing) || (out_of_time && !repairing) {
             // Re-evaluate under the final costs (planned times replace straight ones).
             result.evaluation = super::eval::evaluate(&problem.instance, &result.plan, weights);
             return Ok(PipelineResult { result, edges, rounds, failed, edges_checked, edges_planned });
@@ -204,9 +227,122 @@ pub fn run<P: EdgePlanner>(problem: &mut Problem, world: &World, planner: &P, we
         // Re-optimise from the current plan with the new edge costs.
         let share = if rounds >= popts.max_rounds { 1.0 } else { 0.5 };
         let resume = SolverOptions { initial: Some(result.plan.clone()), ..opts.clone() };
-        let next = solve(popts.solver, &problem.instance, weights, &round_stop(share), &resume)?;
+        repairs += usize::from(repairing);
+        let round = if repairing {
+            let mut s = Stop::after(REPAIR_SECONDS);
+            s.max_iterations = stop.max_iterations;
+            s.cancel = stop.cancel.clone();
+            s
+        } else {
+            round_stop(share)
+        };
+        let next = solve(popts.solver, &problem.instance, weights, &round, &resume)?;
         result = SolveResult { iterations: result.iterations + next.iterations, seconds: started.elapsed().as_secs_f64(), ..next };
         rounds += 1;
+    }
+}
+
+/// The edges of `plan` that `edges` says could not be planned.
+pub fn failed_edges(plan: &Plan, edges: &HashMap<EdgeKey, EdgeState>) -> Vec<EdgeKey> {
+    plan_edges(plan).into_iter().filter(|k| matches!(edges.get(k), Some(EdgeState::Failed))).collect()
+}
+
+/// Step 3 on every edge of `plan` not in `edges` yet (in parallel unless `ordered`:
+/// roadmaps grow while planning, so reproducible runs plan in order): straight when
+/// the segment is clear, else planned, else failed; the planned and failed ones get
+/// their costs overridden in `problem`. Returns (edges decided, edges overridden).
+pub fn decide_edges<P: EdgePlanner>(problem: &mut Problem, world: &World, planner: &P, plan: &Plan, edges: &mut HashMap<EdgeKey, EdgeState>, ordered: bool) -> (usize, usize) {
+    let todo: Vec<EdgeKey> = plan_edges(plan).into_iter().filter(|k| !edges.contains_key(k)).collect();
+    let decide = |&(r, a, b): &EdgeKey| {
+        let costs = &problem.instance.cost;
+        let (qa, qb) = (*costs.joints(r, a), *costs.joints(r, b));
+        let exempt = [target_of(problem, r, a), target_of(problem, r, b)];
+        if world.segment_valid(r, &qa, &qb, exempt) {
+            return ((r, a, b), EdgeState::Straight, None);
+        }
+        match planner.plan(r, &qa, &qb, exempt) {
+            Some((via, time)) => ((r, a, b), EdgeState::Planned(via), Some(time)),
+            None => ((r, a, b), EdgeState::Failed, Some(UNPLANNABLE_COST)),
+        }
+    };
+    let decided: Vec<(EdgeKey, EdgeState, Option<f64>)> = if ordered { todo.iter().map(decide).collect() } else { todo.par_iter().map(decide).collect() };
+    let count = decided.len();
+    let mut overridden = 0;
+    for (k, state, cost) in decided {
+        if let Some(c) = cost {
+            problem.instance.cost.set_override(k.0, k.1, k.2, c);
+            overridden += 1;
+        }
+        edges.insert(k, state);
+    }
+    (count, overridden)
+}
+
+/// Penalises ([`super::problem::RobotCosts::penalise`]) every target node of which each
+/// decided edge failed: its configuration is likely unreachable through the free space
+/// (an approach blocked near the target), so the next solve tries another configuration
+/// or robot instead of another edge into the same dead end.
+fn penalise_dead_ends(problem: &mut Problem, edges: &HashMap<EdgeKey, EdgeState>) {
+    // (robot, node) → (failed, succeeded)
+    let mut tally: HashMap<(usize, NodeId), (usize, usize)> = HashMap::new();
+    for (&(r, a, b), state) in edges {
+        for n in [a, b] {
+            let e = tally.entry((r, n)).or_default();
+            match state {
+                EdgeState::Failed => e.0 += 1,
+                _ => e.1 += 1,
+            }
+        }
+    }
+    // (robot, target) → (dead nodes, nodes with a planned edge)
+    let mut per_target: HashMap<(usize, usize), (usize, usize)> = HashMap::new();
+    for (&(r, n), &(failed, ok)) in &tally {
+        let NodeKind::Target { target, .. } = problem.nodes[r][n as usize] else { continue };
+        let e = per_target.entry((r, target)).or_default();
+        if ok > 0 {
+            e.1 += 1;
+        } else if failed > 0 {
+            e.0 += 1;
+            if problem.instance.cost.penalty(r, n) < UNPLANNABLE_COST {
+                problem.instance.cost.penalise(r, n, UNPLANNABLE_COST);
+            }
+        }
+    }
+    // A target none of whose tried configurations could be reached, after several: the
+    // robot's other configurations of it are likely dead ends too (blocked approach).
+    for ((r, t), (dead, ok)) in per_target {
+        if ok == 0 && dead >= DEAD_CONFIGURATIONS {
+            for n in problem.instance.vehicles[r].options[t].clone() {
+                if problem.instance.cost.penalty(r, n) < UNPLANNABLE_COST {
+                    problem.instance.cost.penalise(r, n, UNPLANNABLE_COST);
+                }
+            }
+        }
+    }
+}
+
+/// Dead configurations of one target after which a robot's other configurations of it
+/// are given up as well.
+const DEAD_CONFIGURATIONS: usize = 2;
+
+/// Sets each robot's offset for edges not planned yet
+/// ([`super::problem::RobotCosts::set_unplanned_offset`]) to the median extra time of
+/// its planned edges over their straight segments.
+fn calibrate_unplanned(problem: &mut Problem, edges: &HashMap<EdgeKey, EdgeState>) {
+    let robots = problem.nodes.len();
+    let mut extra: Vec<Vec<f64>> = vec![Vec::new(); robots];
+    for (&(r, a, b), state) in edges {
+        if matches!(state, EdgeState::Planned(_)) {
+            let c = &problem.instance.cost;
+            extra[r].push(c.cost(r, a, b) - c.straight(r, a, b) - c.penalty(r, a) - c.penalty(r, b));
+        }
+    }
+    for (r, mut x) in extra.into_iter().enumerate() {
+        if x.is_empty() {
+            continue;
+        }
+        x.sort_by(f64::total_cmp);
+        problem.instance.cost.set_unplanned_offset(r, x[x.len() / 2]);
     }
 }
 
@@ -252,11 +388,77 @@ pub fn prepare(cell: &crate::cell::Cell) -> Result<Prepared, String> {
     match planning {
         Ok((world, problem)) => Ok(Prepared { world, problem, note: None }),
         Err(why) => {
-            let world = World::new(cell).map_err(|e| e.to_string())?;
+            let world = World::for_planning_alone(cell).map_err(|e| e.to_string())?;
             world.check_homes().map_err(|e| e.to_string())?;
             let problem = Problem::build_checked(cell, Some(&world)).map_err(|e| e.to_string())?;
             let note = if cell.robots.len() > 1 { Some(format!("paths are not planned around the neighbours at home ({why})")) } else { None };
             Ok(Prepared { world, problem, note })
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shared() -> Problem {
+        Problem::build(&crate::cell::demo::load("shared2").expect("the demo loads")).expect("reachable")
+    }
+
+    #[test]
+    fn a_target_whose_tried_configurations_all_fail_is_given_up_for_that_robot() {
+        let mut problem = shared();
+        let t = (0..problem.instance.n_clusters()).find(|&c| problem.instance.vehicles.iter().all(|v| v.allows(c))).unwrap();
+        let opts = problem.instance.vehicles[0].options[t].clone();
+        assert!(opts.len() > DEAD_CONFIGURATIONS, "several configurations");
+        let mut edges = HashMap::new();
+        // Two configurations of t tried, every edge failed; another target's node has
+        // one failed and one planned edge.
+        edges.insert(key(0, 0, opts[0]), EdgeState::Failed);
+        edges.insert(key(0, opts[0], opts[1]), EdgeState::Failed);
+        let u = (0..problem.instance.n_clusters()).find(|&c| c != t && problem.instance.vehicles[0].allows(c)).unwrap();
+        let w = problem.instance.vehicles[0].options[u][0];
+        edges.insert(key(0, 0, w), EdgeState::Failed);
+        edges.insert(key(0, w, opts[1]), EdgeState::Planned(Vec::new()));
+        penalise_dead_ends(&mut problem, &edges);
+        let c = &problem.instance.cost;
+        // opts[1] has a planned edge: t has a reachable configuration, so only opts[0]
+        // is a dead end.
+        assert_eq!(c.penalty(0, opts[0]), UNPLANNABLE_COST);
+        assert_eq!(c.penalty(0, opts[1]), 0.0);
+        assert_eq!(c.penalty(0, w), 0.0, "one planned edge: not a dead end");
+        // Without the planned edge both tried configurations are dead: every
+        // configuration of t is given up for robot 0, none for robot 1.
+        edges.remove(&key(0, w, opts[1]));
+        edges.insert(key(0, opts[1], opts[2]), EdgeState::Failed);
+        penalise_dead_ends(&mut problem, &edges);
+        let c = &problem.instance.cost;
+        assert!(opts.iter().all(|&n| c.penalty(0, n) == UNPLANNABLE_COST));
+        assert!(problem.instance.vehicles[1].options[t].iter().all(|&n| c.penalty(1, n) == 0.0));
+        // Penalised once, not again.
+        penalise_dead_ends(&mut problem, &edges);
+        assert_eq!(problem.instance.cost.penalty(0, opts[0]), UNPLANNABLE_COST);
+    }
+
+    #[test]
+    fn unplanned_edges_cost_the_median_extra_time_of_the_planned_ones() {
+        let mut problem = shared();
+        let nodes: Vec<NodeId> = (0..problem.instance.n_clusters()).filter_map(|c| problem.instance.vehicles[1].options[c].first().copied()).collect();
+        let mut edges = HashMap::new();
+        for (k, extra) in [0.2, 0.6, 1.0].into_iter().enumerate() {
+            let (a, b) = (nodes[k], nodes[k + 1]);
+            let t = problem.instance.cost.straight(1, a, b) + extra;
+            problem.instance.cost.set_override(1, a, b, t);
+            edges.insert(key(1, a, b), EdgeState::Planned(Vec::new()));
+        }
+        edges.insert(key(1, nodes[5], nodes[6]), EdgeState::Failed);
+        calibrate_unplanned(&mut problem, &edges);
+        let c = &problem.instance.cost;
+        let (a, b) = (nodes[7], nodes[8]);
+        assert!((c.cost(1, a, b) - c.straight(1, a, b) - 0.6).abs() < 1e-9, "median of 0.2, 0.6, 1.0");
+        assert!((c.cost(0, 0, problem.instance.vehicles[0].options[0][0]) - c.straight(0, 0, problem.instance.vehicles[0].options[0][0])).abs() < 1e-12, "robot 0 has no planned edge");
+        // An overridden edge keeps its planned time.
+        let (a, b) = (nodes[0], nodes[1]);
+        assert!((c.cost(1, a, b) - c.straight(1, a, b) - 0.2).abs() < 1e-9);
     }
 }

@@ -25,6 +25,12 @@ pub struct RobotCosts {
     /// `configs[r][node]`: the joint vector of each node of robot `r` (node 0 = home).
     configs: Vec<Vec<Joints>>,
     overrides: Vec<HashMap<(NodeId, NodeId), f64>>,
+    /// `penalties[r]`: extra cost of every edge into or out of a node (empty: none; see
+    /// [`RobotCosts::penalise`]).
+    penalties: Vec<Vec<f64>>,
+    /// `offsets[r]`: added to every edge of robot `r` not yet overridden (see
+    /// [`RobotCosts::set_unplanned_offset`]).
+    offsets: Vec<f64>,
 }
 
 impl RobotCosts {
@@ -43,6 +49,37 @@ impl RobotCosts {
         self.overrides[r].insert((a.min(b), a.max(b)), cost);
     }
 
+    /// Adds `cost` to every edge of robot `r` that starts or ends at node `n` (on top of
+    /// what was added before): a node every planned edge of which failed is avoided by
+    /// the solver whenever the target has another configuration or robot, without
+    /// deciding which of its edges are bad.
+    pub fn penalise(&mut self, r: usize, n: NodeId, cost: f64) {
+        let p = &mut self.penalties[r];
+        if p.is_empty() {
+            p.resize(self.configs[r].len(), 0.0);
+        }
+        p[n as usize] += cost;
+    }
+
+    /// The penalty of node `n` of robot `r` (0 unless [`RobotCosts::penalise`]d).
+    pub fn penalty(&self, r: usize, n: NodeId) -> f64 {
+        self.penalties[r].get(n as usize).copied().unwrap_or(0.0)
+    }
+
+    /// Adds `offset` seconds to every edge of robot `r` that is not overridden: the
+    /// expected extra time of a planned path over the straight segment (departure and
+    /// approach along the tool axis at welds, detours). Without it straight times are
+    /// optimistic and every re-solve prefers untried edges over planned ones.
+    pub fn set_unplanned_offset(&mut self, r: usize, offset: f64) {
+        self.offsets[r] = if offset.is_finite() { offset.max(0.0) } else { 0.0 };
+    }
+
+    /// The motion time of the straight segment between nodes `a` and `b` of robot `r`
+    /// (no override, penalty or offset).
+    pub fn straight(&self, r: usize, a: NodeId, b: NodeId) -> f64 {
+        self.models[r].time(&self.configs[r][a as usize], &self.configs[r][b as usize])
+    }
+
     /// Number of overridden edges of robot `r`.
     pub fn override_count(&self, r: usize) -> usize {
         self.overrides[r].len()
@@ -52,13 +89,15 @@ impl RobotCosts {
 impl NodeCost for RobotCosts {
     #[inline]
     fn cost(&self, v: usize, a: NodeId, b: NodeId) -> f64 {
+        let p = &self.penalties[v];
+        let extra = if p.is_empty() { 0.0 } else { p[a as usize] + p[b as usize] };
         let o = &self.overrides[v];
         if !o.is_empty() {
             if let Some(&t) = o.get(&(a.min(b), a.max(b))) {
-                return t;
+                return t + extra;
             }
         }
-        self.models[v].time(&self.configs[v][a as usize], &self.configs[v][b as usize])
+        self.models[v].time(&self.configs[v][a as usize], &self.configs[v][b as usize]) + extra + self.offsets[v]
     }
 }
 
@@ -166,7 +205,7 @@ impl Problem {
             return Err(ProblemError::Unreachable(unreachable));
         }
         let models = cell.robots.iter().map(|r| MotionModel::new(kind, &r.model)).collect();
-        let costs = RobotCosts { models, configs, overrides: vec![HashMap::new(); cell.robots.len()] };
+        let costs = RobotCosts { models, configs, overrides: vec![HashMap::new(); cell.robots.len()], penalties: vec![Vec::new(); cell.robots.len()], offsets: vec![0.0; cell.robots.len()] };
         let names = cell.targets.iter().map(|t| t.id.clone()).collect();
         let service = cell.targets.iter().map(|t| t.process_time).collect();
         let positions: Vec<glam::DVec3> = cell.targets.iter().map(|t| t.pose.translation).collect();

@@ -12,6 +12,63 @@
 use crate::collide::World;
 use crate::geom::Joints;
 use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+/// The exact key of one swept query: the two robots and the bits of the four joint
+/// vectors, each robot's segment with its ends in a fixed order (the query does not
+/// depend on the direction of travel), robot pairs in a fixed order.
+type QueryKey = (usize, usize, [u64; 12], [u64; 12]);
+
+/// Answers of swept queries already decided, keyed by the exact joint vectors (no
+/// hashing of the answer's inputs: a hit is the same query). The interference-aware
+/// search evaluates many plans that share most of their segments; with a memo only
+/// the new pairs are queried.
+#[derive(Debug, Default)]
+pub struct ConflictMemo {
+    answers: Mutex<HashMap<QueryKey, bool>>,
+}
+
+impl ConflictMemo {
+    /// An empty memo.
+    pub fn new() -> ConflictMemo {
+        ConflictMemo::default()
+    }
+
+    /// Number of queries remembered.
+    pub fn len(&self) -> usize {
+        self.answers.lock().map_or(0, |m| m.len())
+    }
+
+    /// True when nothing is remembered.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn get(&self, k: &QueryKey) -> Option<bool> {
+        self.answers.lock().ok()?.get(k).copied()
+    }
+
+    fn insert(&self, k: QueryKey, v: bool) {
+        if let Ok(mut m) = self.answers.lock() {
+            m.insert(k, v);
+        }
+    }
+}
+
+fn segment_bits(a: &Joints, b: &Joints) -> [u64; 12] {
+    let (x, y) = if a.iter().map(|v| v.to_bits()).lt(b.iter().map(|v| v.to_bits())) { (a, b) } else { (b, a) };
+    std::array::from_fn(|k| if k < 6 { x[k].to_bits() } else { y[k - 6].to_bits() })
+}
+
+fn query_key(ra: usize, a: (&Joints, &Joints), rb: usize, b: (&Joints, &Joints)) -> QueryKey {
+    let (ka, kb) = (segment_bits(a.0, a.1), segment_bits(b.0, b.1));
+    if ra <= rb {
+        (ra, rb, ka, kb)
+    } else {
+        (rb, ra, kb, ka)
+    }
+}
 
 /// One robot's path as the analysis sees it.
 #[derive(Clone, Copy, Debug)]
@@ -49,11 +106,24 @@ impl PathView<'_> {
 /// Every conflicting pair `(element of a, element of b)` of two robots' paths, sorted,
 /// at `margin` (metres).
 pub fn conflicts(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64) -> Vec<(usize, usize)> {
+    conflicts_memo(world, a, b, margin, None)
+}
+
+/// [`conflicts`], answering the queries `memo` already holds from it and adding the
+/// new ones (one memo per world and margin).
+pub fn conflicts_memo(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64, memo: Option<&ConflictMemo>) -> Vec<(usize, usize)> {
     let (na, nb) = (a.elements(), b.elements());
     let test = |x: usize, y: usize| {
         let (a0, a1) = a.span(x);
         let (b0, b1) = b.span(y);
-        world.segments_conflict(a.robot, a0, a1, b.robot, b0, b1, margin).is_some()
+        let Some(memo) = memo else { return world.segments_conflict(a.robot, a0, a1, b.robot, b0, b1, margin).is_some() };
+        let k = query_key(a.robot, (a0, a1), b.robot, (b0, b1));
+        if let Some(v) = memo.get(&k) {
+            return v;
+        }
+        let v = world.segments_conflict(a.robot, a0, a1, b.robot, b0, b1, margin).is_some();
+        memo.insert(k, v);
+        v
     };
     // Segment × segment.
     let seg_pairs: Vec<(usize, usize)> = (0..na).filter(|x| x % 2 == 1).flat_map(|x| (0..nb).filter(|y| y % 2 == 1).map(move |y| (x, y))).collect();

@@ -12,7 +12,7 @@
 //!    (segments and standing points) that the sound swept query
 //!    [`World::segments_conflict`] cannot prove clear at the cell's safety margin.
 //! 2. **Zones** (`zones.rs`): every conflicting pair lies inside one common zone of the
-//!    two robots (components of overlapping stretches merged). A conflict with a robot
+//!    two robots (one zone per blob of the pair's coordination diagram). A conflict with a robot
 //!    standing at **home** cannot be put in a zone (a robot at home holds none): it is
 //!    reported as unresolved, and the solution is then not `collision_free`.
 //! 3. **A robot never acquires a zone while it holds one**: the overlapping zone
@@ -29,12 +29,14 @@
 //!    ties in that order; any other order is still safe, only slower).
 
 pub mod conflicts;
+pub mod search;
 pub mod timeline;
 pub mod zones;
 
 use crate::cell::Cell;
 use crate::collide::World;
 use crate::solution::{Interlock, PathPoint, PointKind, Solution};
+pub use conflicts::ConflictMemo;
 use conflicts::PathView;
 
 /// How robot–robot interference is handled (`takt solve --coordination`).
@@ -46,10 +48,12 @@ pub enum Coordination {
     /// Every robot planned on its own (around the neighbours at home), then zones and
     /// waits added.
     Post,
-    /// Waits in the objective. At present: `post`, then the grant priority at equal
-    /// request times chosen among the robot order, the longest robot first and
-    /// [`AWARE_RANDOM_RANKS`] random orders, by the objective of the resulting busy
-    /// times (waits included). The sequence and the paths are those of `post`.
+    /// Waits in the objective: a plan robot by robot with part of the budget, then the
+    /// interference-aware search ([`search`]: tours of waiting robots reversed or
+    /// started elsewhere, intrusive targets moved to other robots), every candidate
+    /// judged by its coordinated objective; the grant priority at equal request times
+    /// is chosen among the robot order, the longest robot first and
+    /// [`AWARE_RANDOM_RANKS`] random orders.
     #[default]
     Aware,
 }
@@ -75,6 +79,10 @@ impl Coordination {
     }
 }
 
+/// One robot pair (solution robot indices, the lower first) and its conflicting element
+/// pairs (see `conflicts.rs`).
+pub type PairConflicts = ([usize; 2], Vec<(usize, usize)>);
+
 /// What [`coordinate`] did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CoordReport {
@@ -90,6 +98,9 @@ pub struct CoordReport {
     pub unresolved: Vec<String>,
     /// Wall time of the stage (seconds).
     pub seconds: f64,
+    /// Per robot pair in conflict (solution robot indices, the lower first): its
+    /// conflicting element pairs (see `conflicts.rs`).
+    pub pair_conflicts: Vec<PairConflicts>,
 }
 
 /// `robot R1 at path[0] (home)` / `robot R1 on path[2] -> path[3]`.
@@ -113,6 +124,12 @@ fn element_label(name: &str, path: &[PathPoint], e: usize) -> String {
 /// (`off`: when no conflict exists at all). `Err` when the solution's robots are not
 /// the cell's or the zone order deadlocks (neither happens for a solution of the cell).
 pub fn coordinate(cell: &Cell, world: &World, solution: &mut Solution, mode: Coordination) -> Result<CoordReport, String> {
+    coordinate_memo(cell, world, solution, mode, None)
+}
+
+/// [`coordinate`] with the swept queries answered from `memo` where it has them (see
+/// [`ConflictMemo`]).
+pub fn coordinate_memo(cell: &Cell, world: &World, solution: &mut Solution, mode: Coordination, memo: Option<&ConflictMemo>) -> Result<CoordReport, String> {
     let started = std::time::Instant::now();
     let mut report = CoordReport::default();
     let index: Vec<usize> = solution
@@ -137,7 +154,7 @@ pub fn coordinate(cell: &Cell, world: &World, solution: &mut Solution, mode: Coo
         for b in a + 1..solution.robots.len() {
             let va = PathView { robot: index[a], points: &joints[a] };
             let vb = PathView { robot: index[b], points: &joints[b] };
-            let found = conflicts::conflicts(world, va, vb, margin);
+            let found = conflicts::conflicts_memo(world, va, vb, margin, memo);
             if found.is_empty() {
                 continue;
             }
@@ -145,6 +162,7 @@ pub fn coordinate(cell: &Cell, world: &World, solution: &mut Solution, mode: Coo
             report.pairs_in_conflict += 1;
             // Zones are in the solution's robot indices.
             zones.extend(zones::pair_zones(a, b, &found, &homes[a], &homes[b], &mut unresolved));
+            report.pair_conflicts.push(([a, b], found));
         }
     }
     let n = solution.robots.len();

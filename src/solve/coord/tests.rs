@@ -221,3 +221,32 @@ fn aware_gives_the_longer_robot_the_tie() {
     assert!(aware.cycle_time < post.cycle_time - 1e-6, "aware {} post {}", aware.cycle_time, post.cycle_time);
     assert!(crate::check::check(&cell, &aware).is_valid());
 }
+
+#[test]
+fn the_memo_answers_as_the_queries_do_in_either_direction() {
+    let cell = facing_pair(4200.0);
+    let world = World::new(&cell).unwrap();
+    let m = world.safety_margin();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(21);
+    let mut rand_path = |n: usize| -> Vec<Joints> { (0..n).map(|_| joints_from_deg(std::array::from_fn(|j| if j < 3 { rng.random_range(-50.0..50.0) } else { rng.random_range(-90.0..90.0) }))).collect() };
+    let (pa, pb) = (rand_path(6), rand_path(5));
+    let va = conflicts::PathView { robot: 0, points: &pa };
+    let vb = conflicts::PathView { robot: 1, points: &pb };
+    let plain = conflicts::conflicts(&world, va, vb, m);
+    assert!(!plain.is_empty(), "the sample should conflict somewhere");
+    let memo = ConflictMemo::new();
+    assert_eq!(conflicts::conflicts_memo(&world, va, vb, m, Some(&memo)), plain);
+    let filled = memo.len();
+    assert!(filled > 0);
+    assert_eq!(conflicts::conflicts_memo(&world, va, vb, m, Some(&memo)), plain, "answered from the memo");
+    assert_eq!(memo.len(), filled, "nothing new to ask");
+    // The same path backwards: the same queries (segments are keyed without direction),
+    // the conflicts mirrored.
+    let back: Vec<Joints> = pa.iter().rev().copied().collect();
+    let vr = conflicts::PathView { robot: 0, points: &back };
+    let n = va.elements() - 1;
+    let mut mirrored: Vec<(usize, usize)> = plain.iter().map(|&(x, y)| (n - x, y)).collect();
+    mirrored.sort_unstable();
+    assert_eq!(conflicts::conflicts_memo(&world, vr, vb, m, Some(&memo)), mirrored);
+    assert_eq!(memo.len(), filled);
+}

@@ -8,10 +8,13 @@
 //! `[p−1, p+1]`, impossible at a home point (a robot at home holds no zone): such a
 //! conflict is *unresolved*.
 //!
-//! Per robot pair, every conflict gives a pair of intervals (one per robot); pairs whose
-//! intervals overlap (share a segment) on either robot are merged, to a fixpoint, and
-//! each merged component becomes one zone spanning the hull of its intervals on each
-//! robot. Every conflicting pair then lies inside one common zone.
+//! Per robot pair, every conflict gives a pair of intervals (one per robot): a cell of
+//! the pair's coordination diagram. Cells whose intervals meet (overlap or share an end
+//! point) on *both* robots are merged, to a fixpoint, and each merged component becomes
+//! one zone spanning the hull of its intervals on each robot: one zone per blob of the
+//! diagram, not one per chain of stretches that overlap on either robot (which joins
+//! blobs far apart on the other robot and makes both robots wait for the whole hull).
+//! Every conflicting pair then lies inside one common zone.
 //!
 //! **Deadlock rule: a robot never acquires a zone while it holds one.** On each robot
 //! the zone intervals that overlap (from all its pairs) are merged into *groups*; all
@@ -50,8 +53,9 @@ fn need(e: usize, is_home: &[bool]) -> Option<Interval> {
     (p > 0 && p + 1 < is_home.len() && !is_home[p]).then(|| (p - 1, p + 1))
 }
 
-fn overlap(a: Interval, b: Interval) -> bool {
-    a.0.max(b.0) < a.1.min(b.1)
+/// Overlapping or sharing an end point.
+fn meet(a: Interval, b: Interval) -> bool {
+    a.0.max(b.0) <= a.1.min(b.1)
 }
 
 fn hull(a: Interval, b: Interval) -> Interval {
@@ -76,7 +80,7 @@ pub fn pair_zones(ra: usize, rb: usize, conflicts: &[(usize, usize)], home_a: &[
         while i < comps.len() {
             let mut j = i + 1;
             while j < comps.len() {
-                if overlap(comps[i][0], comps[j][0]) || overlap(comps[i][1], comps[j][1]) {
+                if meet(comps[i][0], comps[j][0]) && meet(comps[i][1], comps[j][1]) {
                     let c = comps.swap_remove(j);
                     comps[i] = [hull(comps[i][0], c[0]), hull(comps[i][1], c[1])];
                     merged = true;
@@ -137,8 +141,11 @@ mod tests {
         // b (element 6); home point 0 of a with anything.
         let zones = pair_zones(0, 1, &[(3, 1), (4, 6), (0, 5)], &home, &home, &mut un);
         assert_eq!(un, vec![Unresolved { robots: [0, 1], elements: [0, 5] }]);
-        // (1,2)×(0,1) and (1,3)×(2,4) overlap on a: one zone.
-        assert_eq!(zones, vec![Zone { robots: [0, 1], stretch: [(1, 3), (0, 4)] }]);
+        // (1,2)×(0,1) and (1,3)×(2,4) overlap on a but not on b: two blobs, two zones.
+        assert_eq!(zones, vec![Zone { robots: [0, 1], stretch: [(1, 2), (0, 1)] }, Zone { robots: [0, 1], stretch: [(1, 3), (2, 4)] }]);
+        // Cells meeting on both robots (here diagonal neighbours sharing corners) merge.
+        let zones = pair_zones(0, 1, &[(3, 3), (5, 5), (7, 7)], &home, &home, &mut un);
+        assert_eq!(zones, vec![Zone { robots: [0, 1], stretch: [(1, 4), (1, 4)] }]);
         // Disjoint stretches stay apart.
         let zones = pair_zones(0, 1, &[(1, 9), (9, 1)], &home, &home, &mut un);
         assert_eq!(zones.len(), 2);

@@ -108,7 +108,7 @@ pub use edge::{Edge, EdgeState};
 pub use error::PlanError;
 pub use key::{roadmap_key, Fnv1a};
 pub use params::{QueryLimits, RoadmapParams};
-pub use planner::Planner;
+pub use planner::{Frugal, Planner};
 pub use crate::solve::stop::{RoadmapProgress, RoadmapStage};
 pub use result::{PlanResult, PlanStats, PlanStatus};
 pub use roadmap::Roadmap;

@@ -59,6 +59,18 @@ impl<'w> Planner<'w> {
         }
     }
 
+    /// This planner under frugal limits: queries give up at `deadline` and never grow a
+    /// roadmap (the interference-aware search tries many candidate plans; a dead end
+    /// must not cost a roadmap of 30,000 nodes: the candidate is dropped instead).
+    pub fn frugal(&self, deadline: Option<std::time::Instant>) -> Frugal<'_, 'w> {
+        let mut limits = self.limits.clone();
+        limits.stop.deadline = match (limits.stop.deadline, deadline) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        Frugal { planner: self, limits }
+    }
+
     /// Replaces the limits (a new deadline for the next round, say).
     pub fn set_limits(&mut self, limits: QueryLimits) {
         self.limits = limits;
@@ -69,20 +81,25 @@ impl<'w> Planner<'w> {
     /// threads); grows it only when that gives [`PlanStatus::NoPath`]. An unknown robot
     /// gives [`PlanStatus::BadQuery`].
     pub fn plan(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2]) -> PlanResult {
+        self.plan_with(robot, a, b, exempt, &self.limits)
+    }
+
+    /// [`Planner::plan`] under other limits than the planner's own.
+    pub fn plan_with(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2], limits: &QueryLimits) -> PlanResult {
         let Some(lock) = self.maps.get(robot) else {
             return PlanResult::failed(PlanStatus::BadQuery, Default::default());
         };
         let first = {
             let map = lock.read().unwrap_or_else(|e| e.into_inner());
-            let r = map.query_fixed(self.world, a, b, exempt, &self.limits);
+            let r = map.query_fixed(self.world, a, b, exempt, limits);
             map.report_validating();
-            if r.status != PlanStatus::NoPath || map.node_count() >= self.limits.max_nodes {
+            if r.status != PlanStatus::NoPath || map.node_count() >= limits.max_nodes {
                 return r;
             }
             r
         };
         let mut map = lock.write().unwrap_or_else(|e| e.into_inner());
-        let mut r = map.query(self.world, a, b, exempt, &self.limits);
+        let mut r = map.query(self.world, a, b, exempt, limits);
         map.report_validating();
         r.stats.checks += first.stats.checks;
         r.stats.seconds += first.stats.seconds;
@@ -126,5 +143,20 @@ impl PlanResult {
     /// `None` otherwise.
     pub fn found(self) -> Option<(Vec<Joints>, f64)> {
         self.status.is_exact().then_some((self.via, self.time))
+    }
+}
+
+/// A [`Planner`] under frugal limits ([`Planner::frugal`]).
+pub struct Frugal<'p, 'w> {
+    planner: &'p Planner<'w>,
+    limits: QueryLimits,
+}
+
+impl Frugal<'_, '_> {
+    /// A path as [`Planner::plan`] on the roadmap as it is (no growth).
+    pub fn plan(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2]) -> PlanResult {
+        let nodes = self.planner.roadmap(robot).map_or(0, |m| m.node_count());
+        let limits = QueryLimits { max_nodes: self.limits.max_nodes.min(nodes), ..self.limits.clone() };
+        self.planner.plan_with(robot, a, b, exempt, &limits)
     }
 }

@@ -1,0 +1,367 @@
+//! The interference-aware search (`takt solve --coordination aware`): the plan planned
+//! robot by robot is coordinated (zones and waits), then changed where that beats
+//! waiting, every candidate judged by its coordinated objective (busy times with the
+//! planned waits, α·Σ + β·max):
+//!
+//! - **change a waiting robot's tour without changing its targets**: reversed (same
+//!   motion time, no new edge) or started at another target (three new edges, planned
+//!   on the roadmap as it is): the conflicting stretches come at other times, so the
+//!   zones fall elsewhere on the shared clock; the best change per robot is kept;
+//! - **take a target from a robot** whose standing pose at it reaches into a neighbour's
+//!   motion (scored by the share of the neighbour's path elements it conflicts with),
+//!   give it to another robot that can do it (cheapest insertion), re-solve from there
+//!   for a short budget with the edges decided so far kept, plan the new edges, and
+//!   coordinate again.
+//!
+//! A candidate is kept only when its objective is lower and it leaves no conflict
+//! unresolved and no segment unplanned; otherwise the problem is restored (edges
+//! decided on the way stay decided: their costs are true). The swept queries of every
+//! evaluation go through one [`ConflictMemo`], so only the new segment pairs are
+//! queried. Every solution it returns is coordinated by [`coordinate_memo`], so it
+//! keeps the safety and deadlock rules of the module docs.
+
+use super::{coordinate_memo, ConflictMemo, CoordReport, Coordination};
+use crate::cell::Cell;
+use crate::collide::World;
+use crate::solution::{PointKind, Solution};
+use crate::solve::eval::Weights;
+use crate::solve::instance::{NodeCost, NodeId, Plan};
+use crate::solve::pipeline::{decide_edges, failed_edges, resume, EdgePlanner, PipelineOptions, PipelineResult};
+use crate::solve::problem::Problem;
+use crate::solve::sequence::SolverOptions;
+use crate::solve::stop::Stop;
+use std::time::Instant;
+
+/// Most candidate changes one search evaluates when it runs without a deadline
+/// (iteration-limited, reproducible runs).
+pub const MAX_EVALUATIONS: usize = 24;
+
+/// Shortest and longest budget of one re-solve after targets changed robots (seconds).
+const MIN_STEP_SECONDS: f64 = 0.5;
+const MAX_STEP_SECONDS: f64 = 3.0;
+
+/// Targets moved at once at most, and the least intrusion score (share of a
+/// neighbour's path elements in conflict) of a target moved in a batch.
+const BATCH_MAX: usize = 12;
+const BATCH_MIN_SCORE: f64 = 0.1;
+
+/// Seconds left before `stop`'s deadline (infinite without one); `None` when cancelled.
+fn time_left(stop: &Stop) -> Option<f64> {
+    if stop.cancel.as_ref().is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+        return None;
+    }
+    Some(stop.deadline.map_or(f64::INFINITY, |d| d.saturating_duration_since(Instant::now()).as_secs_f64()))
+}
+
+/// What the search did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SearchReport {
+    /// Candidate plans coordinated (the start included).
+    pub evaluations: usize,
+    /// Objective of the coordinated start plan.
+    pub start_objective: f64,
+    /// Cycle time of the coordinated start plan (seconds).
+    pub start_cycle: f64,
+    /// Changes kept, in order ("W011: R1 → R3", "R2 reversed").
+    pub kept: Vec<String>,
+}
+
+/// The search's result: the best coordinated solution, its coordination report, the
+/// pipeline state it came from (plan, edges) and what the search did.
+pub struct Aware {
+    /// The best solution, coordinated.
+    pub solution: Solution,
+    /// Its coordination report.
+    pub report: CoordReport,
+    /// The pipeline state of its plan.
+    pub outcome: PipelineResult,
+    /// What the search did.
+    pub search: SearchReport,
+}
+
+/// The fixed inputs of one search.
+pub struct SearchInput<'a, P: EdgePlanner> {
+    /// The cell.
+    pub cell: &'a Cell,
+    /// The collision world the paths were planned in (and the robot pairs are checked in).
+    pub world: &'a World,
+    /// Step 3.
+    pub planner: &'a P,
+    /// The objective's weights.
+    pub weights: Weights,
+    /// The solver options of the run (seed, threads, progress).
+    pub opts: &'a SolverOptions,
+    /// The pipeline settings (solver, rounds); `seconds` is set per re-solve.
+    pub popts: &'a PipelineOptions,
+    /// Turns a pipeline state into an uncoordinated solution (via points, times).
+    pub build: &'a (dyn Fn(&Problem, &PipelineResult) -> Solution + Sync),
+}
+
+/// A candidate judged: lower is better; a plan with an unplanned segment or an
+/// unresolved conflict is never better than one without.
+fn score(solution: &Solution, report: &CoordReport, outcome: &PipelineResult) -> (bool, f64) {
+    (!(outcome.collision_free() && report.unresolved.is_empty()), solution.objective)
+}
+
+/// Runs the search from `outcome` (the plan planned robot by robot) until `stop` or,
+/// without a deadline, [`MAX_EVALUATIONS`] candidates. `problem` ends as the kept
+/// plan's problem (targets taken from robots stay taken).
+pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Problem, outcome: PipelineResult, stop: &Stop) -> Result<Aware, String> {
+    let memo = ConflictMemo::new();
+    let evaluate = |problem: &Problem, outcome: &PipelineResult| -> Result<(Solution, CoordReport), String> {
+        let mut s = (input.build)(problem, outcome);
+        let r = coordinate_memo(input.cell, input.world, &mut s, Coordination::Aware, Some(&memo))?;
+        Ok((s, r))
+    };
+    let (solution, report) = evaluate(problem, &outcome)?;
+    let mut search = SearchReport { evaluations: 1, start_objective: solution.objective, start_cycle: solution.cycle_time, kept: Vec::new() };
+    let mut best = Aware { solution, report, outcome, search: SearchReport::default() };
+    let out_of_budget = |n: usize| stop.cancel.as_ref().is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) || stop.deadline.map_or(n >= MAX_EVALUATIONS, |d| Instant::now() >= d);
+    let ordered = stop.deadline.is_none();
+    let mut tried: Vec<Vec<(usize, usize)>> = Vec::new();
+    'search: loop {
+        let mut improved = false;
+        // Tour changes of the robots that wait, most waiting first: reversed (no new
+        // edge) and started at another target (three new edges each).
+        let mut waiting: Vec<(usize, f64)> = best.solution.robots.iter().enumerate().map(|(r, rp)| (r, rp.path.iter().map(|p| p.wait).sum::<f64>())).filter(|&(_, w)| w > 0.0).collect();
+        waiting.sort_by(|a, b| b.1.total_cmp(&a.1));
+        for &(r, _) in &waiting {
+            let n = best.outcome.result.plan.routes[r].nodes.len();
+            let mut changes: Vec<TourChange> = Vec::new();
+            if n >= 2 {
+                changes.push(TourChange::Reverse);
+            }
+            changes.extend((1..n).map(TourChange::StartAt));
+            let mut best_change: Option<(TourChange, Solution, CoordReport, PipelineResult)> = None;
+            for change in changes {
+                if out_of_budget(search.evaluations) {
+                    break 'search;
+                }
+                let mut plan = best.outcome.result.plan.clone();
+                change.apply(&mut plan.routes[r]);
+                let Some(cand) = with_plan(problem, input, &mut best.outcome, plan, ordered) else { continue };
+                let (s, rep) = evaluate(problem, &cand)?;
+                search.evaluations += 1;
+                let bar = best_change.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(_, s, rep, o)| score(s, rep, o));
+                if score(&s, &rep, &cand) < bar {
+                    best_change = Some((change, s, rep, cand));
+                }
+            }
+            if let Some((change, s, rep, cand)) = best_change {
+                search.kept.push(change.describe(&input.cell.robots[r].name));
+                best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
+                improved = true;
+            }
+        }
+        // Then targets that reach into a neighbour's motion go elsewhere: first every
+        // target at least half as intrusive as the worst (a batch, as a territory),
+        // then one at a time.
+        let ranked: Vec<((usize, usize), f64)> = intrusive_targets(input.cell, problem, &best).into_iter().filter(|(c, _)| !tried.contains(&vec![*c])).collect();
+        let Some(&(_, top)) = ranked.first() else {
+            if improved {
+                continue;
+            }
+            break;
+        };
+        let batch: Vec<(usize, usize)> = ranked.iter().filter(|(_, x)| *x >= (0.5 * top).max(BATCH_MIN_SCORE)).map(|(c, _)| *c).take(BATCH_MAX).collect();
+        let single = vec![ranked[0].0];
+        let moves = if batch.len() > 1 && !tried.contains(&batch) { batch } else { single };
+        tried.push(moves.clone());
+        let Some(left) = time_left(stop) else { break };
+        if left < MIN_STEP_SECONDS || out_of_budget(search.evaluations) {
+            break;
+        }
+        let Some(initial) = moves.iter().try_fold(best.outcome.result.plan.clone(), |plan, &(r, t)| reassign(problem, &plan, r, t)) else { continue };
+        let taken: Vec<Vec<NodeId>> = moves.iter().map(|&(r, t)| std::mem::take(&mut problem.instance.vehicles[r].options[t])).collect();
+        let step = if left.is_finite() { (left / 3.0).clamp(MIN_STEP_SECONDS, MAX_STEP_SECONDS) } else { MAX_STEP_SECONDS };
+        // Without a deadline (an iteration-limited run) the re-solve is limited by
+        // iterations only, so that the run is reproducible.
+        let mut step_stop = if stop.deadline.is_some() { Stop::after(step) } else { Stop::default() };
+        step_stop.max_iterations = stop.max_iterations;
+        step_stop.cancel = stop.cancel.clone();
+        // A candidate that cannot be planned is dropped, not repaired.
+        let popts = PipelineOptions { seconds: step, repair_rounds: 0, ..input.popts.clone() };
+        let cand = resume(problem, input.world, input.planner, input.weights, &step_stop, input.opts, &popts, best.outcome.clone(), initial).map_err(|e| e.to_string())?;
+        let (s, rep) = evaluate(problem, &cand)?;
+        search.evaluations += 1;
+        if score(&s, &rep, &cand) < score(&best.solution, &best.report, &best.outcome) {
+            for &(r, t) in &moves {
+                let to = owner(&cand.result.plan, t).map_or("?", |o| input.cell.robots[o].name.as_str());
+                search.kept.push(format!("{}: {} → {to}", input.cell.targets[t].id, input.cell.robots[r].name));
+            }
+            best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
+        } else {
+            for (&(r, t), opts) in moves.iter().zip(taken) {
+                problem.instance.vehicles[r].options[t] = opts;
+            }
+            // The edges decided on the way stay decided (their costs are in `problem`).
+            for (k, e) in cand.edges {
+                best.outcome.edges.entry(k).or_insert(e);
+            }
+        }
+    }
+    best.search = search;
+    Ok(best)
+}
+
+/// A change of one robot's tour that keeps its targets and configurations.
+#[derive(Clone, Copy, Debug)]
+enum TourChange {
+    /// The same tour backwards (same motion time; no new edge).
+    Reverse,
+    /// The same cycle through home started at the k-th target (three new edges).
+    StartAt(usize),
+}
+
+impl TourChange {
+    fn apply(self, route: &mut crate::solve::instance::Route) {
+        match self {
+            TourChange::Reverse => {
+                route.clusters.reverse();
+                route.nodes.reverse();
+            }
+            TourChange::StartAt(k) => {
+                route.clusters.rotate_left(k);
+                route.nodes.rotate_left(k);
+            }
+        }
+    }
+
+    fn describe(self, robot: &str) -> String {
+        match self {
+            TourChange::Reverse => format!("{robot} reversed"),
+            TourChange::StartAt(k) => format!("{robot} starts at its target {}", k + 1),
+        }
+    }
+}
+
+/// `base` with `plan` instead of its own: the plan's new edges decided (checked, planned
+/// by `input.planner`; remembered in `base`'s edges whatever comes of the candidate),
+/// the evaluation recomputed; `None` when an edge of the plan cannot be planned.
+fn with_plan<P: EdgePlanner>(problem: &mut Problem, input: &SearchInput<'_, P>, base: &mut PipelineResult, plan: Plan, ordered: bool) -> Option<PipelineResult> {
+    let (decided, planned) = decide_edges(problem, input.world, input.planner, &plan, &mut base.edges, ordered);
+    base.edges_checked += decided;
+    base.edges_planned += planned;
+    if !failed_edges(&plan, &base.edges).is_empty() {
+        return None;
+    }
+    let evaluation = crate::solve::eval::evaluate(&problem.instance, &plan, input.weights);
+    let result = crate::solve::sequence::SolveResult { plan, evaluation, ..base.result.clone() };
+    Some(PipelineResult { result, failed: Vec::new(), ..base.clone() })
+}
+
+/// The robot serving target `t` in `plan`.
+fn owner(plan: &Plan, t: usize) -> Option<usize> {
+    plan.routes.iter().position(|r| r.clusters.contains(&(t as u32)))
+}
+
+/// `(robot, target)` pairs of the coordinated plan whose standing pose conflicts with a
+/// neighbour's path, most intrusive first: the share of the neighbour's path elements
+/// (segments and standing points) it conflicts with, summed over neighbours. Only
+/// targets another robot may do; with their scores.
+fn intrusive_targets(cell: &Cell, problem: &Problem, best: &Aware) -> Vec<((usize, usize), f64)> {
+    let sol = &best.solution;
+    let mut score: std::collections::HashMap<(usize, usize), f64> = std::collections::HashMap::new();
+    for ([a, b], found) in &best.report.pair_conflicts {
+        for (me, other, side) in [(*a, *b, 0), (*b, *a, 1)] {
+            let others = (2 * sol.robots[other].path.len()).saturating_sub(1).max(1) as f64;
+            let mut count: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
+            for c in found {
+                let e = if side == 0 { c.0 } else { c.1 };
+                if e % 2 == 0 {
+                    *count.entry(e / 2).or_default() += 1;
+                }
+            }
+            for (p, n) in count {
+                let PointKind::Target(id) = &sol.robots[me].path[p].kind else { continue };
+                let Some(t) = cell.target_index(id) else { continue };
+                *score.entry((me, t)).or_default() += n as f64 / others;
+            }
+        }
+    }
+    let vehicles = &problem.instance.vehicles;
+    let mut out: Vec<((usize, usize), f64)> = score.into_iter().filter(|&((r, t), _)| vehicles.iter().enumerate().any(|(o, v)| o != r && v.allows(t))).collect();
+    out.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(&y.0)));
+    out
+}
+
+/// `plan` with target `t` taken from robot `r` and inserted where it adds the least
+/// motion time into the tour of another robot that may do it (`None` when no other
+/// robot may).
+fn reassign(problem: &Problem, plan: &Plan, r: usize, t: usize) -> Option<Plan> {
+    let inst = &problem.instance;
+    let mut out = plan.clone();
+    let route = &mut out.routes[r];
+    let k = route.clusters.iter().position(|&c| c as usize == t)?;
+    route.clusters.remove(k);
+    route.nodes.remove(k);
+    let mut best: Option<(f64, usize, usize, NodeId)> = None;
+    for (o, v) in inst.vehicles.iter().enumerate() {
+        if o == r || !v.allows(t) {
+            continue;
+        }
+        let depot = v.depot.unwrap_or(0);
+        let nodes = &out.routes[o].nodes;
+        for i in 0..=nodes.len() {
+            let prev = if i == 0 { depot } else { nodes[i - 1] };
+            let next = if i == nodes.len() { depot } else { nodes[i] };
+            for &n in &v.options[t] {
+                let delta = inst.cost.cost(o, prev, n) + inst.cost.cost(o, n, next) - inst.cost.cost(o, prev, next);
+                if best.is_none_or(|b| delta < b.0) {
+                    best = Some((delta, o, i, n));
+                }
+            }
+        }
+    }
+    let (_, o, i, n) = best?;
+    out.routes[o].clusters.insert(i, t as u32);
+    out.routes[o].nodes.insert(i, n);
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::instance::Route;
+
+    /// A two-robot cell where every target is in reach of both.
+    fn shared() -> (Cell, Problem) {
+        let cell = crate::cell::demo::load("shared2").expect("the demo loads");
+        let problem = Problem::build(&cell).expect("every target is reachable");
+        (cell, problem)
+    }
+
+    #[test]
+    fn a_target_moves_to_the_other_robot_at_its_cheapest_place() {
+        let (cell, mut problem) = shared();
+        let both = (0..cell.targets.len()).filter(|&t| problem.instance.vehicles.iter().all(|v| v.allows(t))).collect::<Vec<_>>();
+        let t = both[0];
+        // Robot 0 does every target it may (first configuration), robot 1 the rest.
+        let mut plan = Plan { routes: vec![Route::default(), Route::default()] };
+        for c in 0..cell.targets.len() {
+            let v = if problem.instance.vehicles[0].allows(c) { 0 } else { 1 };
+            plan.routes[v].clusters.push(c as u32);
+            plan.routes[v].nodes.push(problem.instance.vehicles[v].options[c][0]);
+        }
+        plan.check(&problem.instance).unwrap();
+        let moved = reassign(&problem, &plan, 0, t).expect("robot 1 may do it");
+        assert_eq!(owner(&moved, t), Some(1));
+        problem.instance.vehicles[0].options[t].clear();
+        moved.check(&problem.instance).expect("feasible once robot 0 may not do it");
+        // A target only robot 0 may do has nowhere to go.
+        let only = (0..cell.targets.len()).find(|&c| !problem.instance.vehicles[1].allows(c) && problem.instance.vehicles[0].allows(c)).unwrap();
+        assert!(reassign(&problem, &plan, 0, only).is_none());
+    }
+
+    #[test]
+    fn tour_changes_keep_the_targets_and_their_configurations() {
+        let route = Route { clusters: vec![4, 7, 9, 2], nodes: vec![40, 70, 90, 20] };
+        let mut r = route.clone();
+        TourChange::StartAt(2).apply(&mut r);
+        assert_eq!(r, Route { clusters: vec![9, 2, 4, 7], nodes: vec![90, 20, 40, 70] });
+        let mut r = route.clone();
+        TourChange::Reverse.apply(&mut r);
+        assert_eq!(r, Route { clusters: vec![2, 9, 7, 4], nodes: vec![20, 90, 70, 40] });
+        assert_eq!(TourChange::StartAt(1).describe("R2"), "R2 starts at its target 2");
+    }
+}
