@@ -243,3 +243,21 @@ fn a_huge_cell_renders_with_a_coarser_grid() {
         _ => panic!("render of a huge cell: {:?} {}", o.status, stderr(&o)),
     }
 }
+
+#[test]
+fn a_mesh_of_degenerate_triangles_gets_one_verdict_from_validate_and_solve() {
+    // Three collinear corners: a triangle of zero area, so the mesh holds no surface.
+    let dir = tempfile::tempdir().unwrap();
+    let stl = "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 100 0 0\n  vertex 200 0 0\n endloop\nendfacet\nendsolid t\n";
+    std::fs::write(dir.path().join("flat.stl"), stl).unwrap();
+    let text = std::fs::read_to_string(CELL).unwrap().replace(
+        r#"{ "name": "post","#,
+        r#"{ "name": "flat", "mesh": "flat.stl", "pose": { "xyz": [0, 0, 500], "wpr": [0, 0, 0] } }, { "name": "post","#,
+    );
+    let cell = dir.path().join("c.cell.json");
+    std::fs::write(&cell, text).unwrap();
+    let cell = cell.to_str().unwrap();
+    refused(&takt(&["validate", cell]), &["flat", "flat.stl"]);
+    refused(&takt(&["solve", cell, "--no-plan", "--iterations", "10"]), &["flat", "flat.stl"]);
+    refused(&takt(&["solve", cell, "--seconds", "1"]), &["flat", "flat.stl"]);
+}

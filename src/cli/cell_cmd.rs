@@ -14,10 +14,23 @@ pub(crate) fn cell_error(e: CellError) -> CliError {
     }
 }
 
-/// Loads a cell and checks that every target is reachable by some allowed robot.
+/// What a loaded cell still lacks for solving: targets no allowed robot reaches, and
+/// whatever the collision world refuses (a mesh obstacle with no triangle of non-zero
+/// area, a robot at home in collision) — the same verdict `validate`, `solve`, `check`
+/// and `render` give.
+pub(crate) fn cell_problems(cell: &Cell) -> Vec<crate::cell::Problem> {
+    let mut problems = cell.unreachable_targets();
+    let world = crate::collide::World::new(cell).and_then(|w| w.check_homes());
+    if let Err(e) = world {
+        problems.push(crate::cell::Problem::new("", e.to_string()));
+    }
+    problems
+}
+
+/// Loads a cell and checks it ([`cell_problems`]).
 pub(crate) fn load_checked(path: &Path) -> Result<Cell, CliError> {
     let cell = Cell::load(path).map_err(cell_error)?;
-    let problems = cell.unreachable_targets();
+    let problems = cell_problems(&cell);
     if !problems.is_empty() {
         return Err(cell_error(CellError::Invalid { path: cell.origin(), problems }));
     }
@@ -28,7 +41,7 @@ pub(crate) fn load_checked(path: &Path) -> Result<Cell, CliError> {
 pub fn validate(path: &Path, json: bool) -> Result<(), CliError> {
     let problems = match Cell::load(path) {
         Ok(cell) => {
-            let problems = cell.unreachable_targets();
+            let problems = cell_problems(&cell);
             if problems.is_empty() {
                 if json {
                     out(&json!({ "valid": true, "problems": [] }).to_string());
