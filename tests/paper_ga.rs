@@ -1,5 +1,6 @@
 //! The paper's GA baseline through the public dispatcher: feasible, deterministic,
-//! consistent with the evaluation, and better than doing nothing.
+//! its reported figures equal a recomputation from the positions, and better than doing
+//! nothing.
 
 use takt::solve::sequence::{solve, SolverKind, SolverOptions};
 use takt::solve::{evaluate, Instance, NodeCost, NodeId, Plan, Route, Stop, Vehicle, Weights};
@@ -41,7 +42,30 @@ fn paper_ga_through_the_dispatcher() {
     let opts = SolverOptions { seed: 5, ..Default::default() };
     let a = solve(SolverKind::PaperGa, &inst, W, &Stop::iterations(300), &opts).unwrap();
     a.plan.check(&inst).unwrap();
-    assert_eq!(a.evaluation, evaluate(&inst, &a.plan, W));
+    // The reported figures, recomputed here from the positions (not through the
+    // library's evaluation): a depot tour from and back to node 0 or 1, the depot-less
+    // vehicle a closed tour; busy = travel + 0.05 s per cluster.
+    let pos = &inst.cost.0;
+    let mut busy = Vec::new();
+    for (v, route) in a.plan.routes.iter().enumerate() {
+        let mut stops: Vec<usize> = route.nodes.iter().map(|&n| n as usize).collect();
+        match inst.vehicles[v].depot {
+            Some(d) => {
+                stops.insert(0, d as usize);
+                stops.push(d as usize);
+            }
+            None if !stops.is_empty() => stops.push(stops[0]),
+            None => {}
+        }
+        let travel: f64 = stops.windows(2).map(|w| (pos[w[0]] - pos[w[1]]).abs() * (1.0 + v as f64)).sum();
+        busy.push(travel + 0.05 * route.clusters.len() as f64);
+    }
+    let (sum, max) = (busy.iter().sum::<f64>(), busy.iter().copied().fold(0.0, f64::max));
+    assert!((a.evaluation.objective - (1.0 * sum + 2.0 * max)).abs() < 1e-9, "{} vs {}", a.evaluation.objective, sum + 2.0 * max);
+    assert!((a.evaluation.cycle_time - max).abs() < 1e-9);
+    for (x, y) in a.evaluation.busy.iter().zip(&busy) {
+        assert!((x - y).abs() < 1e-9, "{:?} vs {busy:?}", a.evaluation.busy);
+    }
     let b = solve(SolverKind::PaperGa, &inst, W, &Stop::iterations(300), &opts).unwrap();
     assert_eq!(a.plan, b.plan);
     assert_eq!(a.iterations, b.iterations);
