@@ -17,11 +17,7 @@ pub(crate) fn write_replacing(path: &Path, bytes: &[u8], backup: bool) -> io::Re
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = target
-        .file_name()
-        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the path names no file"))?
-        .to_string_lossy()
-        .into_owned();
+    let name = target.file_name().ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the path names no file"))?.to_string_lossy().into_owned();
     let existing = match fs::metadata(&target) {
         Ok(m) if m.is_file() => Some(m),
         // A FIFO, device, socket or folder is never replaced by a regular file.
@@ -75,9 +71,7 @@ pub(crate) fn check_output(out: &Path, inputs: &[&Path]) -> Result<(), String> {
 fn keep_backup(target: &Path, dir: &Path, name: &str) -> io::Result<()> {
     let bak = dir.join(format!("{name}.bak"));
     let tmp = temp_path(dir, &format!("{name}.bak"));
-    let result = fs::hard_link(target, &tmp)
-        .or_else(|_| fs::copy(target, &tmp).and_then(|_| File::open(&tmp)?.sync_all()))
-        .and_then(|_| fs::rename(&tmp, &bak));
+    let result = fs::hard_link(target, &tmp).or_else(|_| fs::copy(target, &tmp).and_then(|_| File::open(&tmp)?.sync_all())).and_then(|_| fs::rename(&tmp, &bak));
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }

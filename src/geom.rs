@@ -53,10 +53,7 @@ impl Pose {
 
     /// From FANUC X, Y, Z (millimetres) and W, P, R (degrees).
     pub fn from_xyz_wpr(xyz_mm: [f64; 3], wpr_deg: [f64; 3]) -> Self {
-        Self {
-            rotation: rotation_from_wpr(wpr_deg.map(f64::to_radians)),
-            translation: DVec3::from(xyz_mm) / MM_PER_M,
-        }
+        Self { rotation: rotation_from_wpr(wpr_deg.map(f64::to_radians)), translation: DVec3::from(xyz_mm) / MM_PER_M }
     }
 
     /// To FANUC X, Y, Z (millimetres) and W, P, R (degrees).
@@ -85,10 +82,7 @@ impl Pose {
     /// `self · other`: first `other`, then `self` (frames chain left to right).
     #[inline]
     pub fn mul(&self, other: &Pose) -> Pose {
-        Pose {
-            rotation: self.rotation * other.rotation,
-            translation: self.rotation * other.translation + self.translation,
-        }
+        Pose { rotation: self.rotation * other.rotation, translation: self.rotation * other.translation + self.translation }
     }
 
     /// The inverse transform.
@@ -126,9 +120,7 @@ impl Pose {
         let r = self.rotation.transpose() * other.rotation;
         // Trace formula, clamped; near 0 use the skew part for precision.
         let c = ((r.x_axis.x + r.y_axis.y + r.z_axis.z - 1.0) * 0.5).clamp(-1.0, 1.0);
-        let s = 0.5
-            * DVec3::new(r.y_axis.z - r.z_axis.y, r.z_axis.x - r.x_axis.z, r.x_axis.y - r.y_axis.x)
-                .length();
+        let s = 0.5 * DVec3::new(r.y_axis.z - r.z_axis.y, r.z_axis.x - r.x_axis.z, r.x_axis.y - r.y_axis.x).length();
         s.atan2(c)
     }
 
@@ -172,7 +164,11 @@ pub fn wrap_angle(a: f64) -> f64 {
         a
     } else if a.is_finite() {
         let x = a.rem_euclid(TAU);
-        if x > PI { x - TAU } else { x }
+        if x > PI {
+            x - TAU
+        } else {
+            x
+        }
     } else {
         a
     }

@@ -7,16 +7,16 @@
 
 pub mod app;
 mod atomic;
-mod fixed_array;
 pub mod bench;
 pub mod cell;
 pub mod check;
+pub mod cli;
 pub mod collide;
 pub mod export;
-pub mod cli;
+mod fixed_array;
 pub mod geom;
 pub mod motion;
 pub mod render;
+pub mod robot;
 pub mod solution;
 pub mod solve;
-pub mod robot;

@@ -311,9 +311,7 @@ impl Solution {
                 let kind = match (p.kind.as_str(), p.target) {
                     ("home", None) => PointKind::Home,
                     ("via", None) => PointKind::Via,
-                    ("blend", _) => {
-                        return Err(err(format!("{at}.kind: blend points (passed without stopping) are not supported: takt's motion model stops at every path point")))
-                    }
+                    ("blend", _) => return Err(err(format!("{at}.kind: blend points (passed without stopping) are not supported: takt's motion model stops at every path point"))),
                     ("target", Some(id)) => PointKind::Target(id),
                     ("target", None) => return Err(err(format!("{at}: a target point needs \"target\""))),
                     ("home" | "via", Some(_)) => return Err(err(format!("{at}: only target points have \"target\""))),

@@ -181,10 +181,7 @@ fn save_refuses_an_invalid_cell_and_writes_nothing() {
 
 #[test]
 fn nan_and_infinity_are_not_numbers_in_json() {
-    let text = fixture_text()
-        .replace(r#""xyz": [200, 0, 700]"#, r#""xyz": [200, NaN, 700]"#)
-        .replace(r#""radius": 100"#, r#""radius": -Infinity"#)
-        .replace(r#""seconds": 3"#, r#""seconds": 1e999"#);
+    let text = fixture_text().replace(r#""xyz": [200, 0, 700]"#, r#""xyz": [200, NaN, 700]"#).replace(r#""radius": 100"#, r#""radius": -Infinity"#).replace(r#""seconds": 3"#, r#""seconds": 1e999"#);
     let err = load_err(&text);
     let p = problems(&err);
     assert_eq!(p.len(), 3, "{err}");
@@ -270,10 +267,7 @@ fn a_home_outside_the_joint_limits_names_joint_and_limits() {
 const TRIANGLE_STL: &str = "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 100 0 0\n  vertex 0 100 0\n endloop\nendfacet\nendsolid t\n";
 
 fn with_mesh(mesh: &str) -> String {
-    fixture_text().replace(
-        r#"{ "name": "post","#,
-        &format!(r#"{{ "name": "fixture", "mesh": "{mesh}", "pose": {{ "xyz": [0, 0, 500], "wpr": [0, 0, 45] }} }}, {{ "name": "post","#),
-    )
+    fixture_text().replace(r#"{ "name": "post","#, &format!(r#"{{ "name": "fixture", "mesh": "{mesh}", "pose": {{ "xyz": [0, 0, 500], "wpr": [0, 0, 45] }} }}, {{ "name": "post","#))
 }
 
 #[test]
@@ -354,27 +348,18 @@ fn several_problems_are_reported_at_once() {
 
 #[test]
 fn an_obstacle_needs_exactly_one_shape() {
-    let text = fixture_text()
-        .replace(r#""box": { "center": [0, 0, 250], "size": [1200, 800, 500] }"#, r#""pose": { "xyz": [0, 0, 0] }"#)
-        .replace(r#""radius": 100"#, r#""radius": 0"#);
+    let text = fixture_text().replace(r#""box": { "center": [0, 0, 250], "size": [1200, 800, 500] }"#, r#""pose": { "xyz": [0, 0, 0] }"#).replace(r#""radius": 100"#, r#""radius": 0"#);
     let p = problems(&load_err(&text));
     assert_eq!(
         p,
-        [
-            "obstacles[0] (name \"table\"): needs exactly one shape: \"box\", \"cylinder\" or \"mesh\" (found none)",
-            "obstacles[1] (name \"post\").cylinder.radius: must be positive (found 0 mm)",
-        ]
+        ["obstacles[0] (name \"table\"): needs exactly one shape: \"box\", \"cylinder\" or \"mesh\" (found none)", "obstacles[1] (name \"post\").cylinder.radius: must be positive (found 0 mm)",]
     );
 }
 
 #[test]
 fn csv_targets_import_with_header_and_comments() {
     let dir = tempfile::tempdir().unwrap();
-    let csv_path = write(
-        dir.path(),
-        "targets.csv",
-        "# spot welds, mm and degrees\nid,x,y,z,w,p,r,process_time\nW101, 200, -100, 700, 180, 0, 0, 0.4  # left\n\nW102,250,-100,700,180,0,0\n",
-    );
+    let csv_path = write(dir.path(), "targets.csv", "# spot welds, mm and degrees\nid,x,y,z,w,p,r,process_time\nW101, 200, -100, 700, 180, 0, 0, 0.4  # left\n\nW102,250,-100,700,180,0,0\n");
     let targets = csv::read_targets(&csv_path).unwrap();
     assert_eq!(targets.len(), 2);
     assert_eq!(targets[0].process_time, 0.4);
@@ -471,9 +456,7 @@ fn a_target_reachable_only_at_some_spin_angle() {
 #[test]
 fn an_inline_robot_model_object_is_read_and_written_back() {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/robots/kuka-kr6-r700-sixx.urdf");
-    let text = format!(
-        r#"{{ "format": "takt-cell/1", "robots": [ {{ "name": "K", "model": {{ "urdf": "{urdf}", "accel": [300, 300, 300, 300, 300, 300] }} }} ] }}"#
-    );
+    let text = format!(r#"{{ "format": "takt-cell/1", "robots": [ {{ "name": "K", "model": {{ "urdf": "{urdf}", "accel": [300, 300, 300, 300, 300, 300] }} }} ] }}"#);
     let dir = tempfile::tempdir().unwrap();
     let p = write(dir.path(), "inline.cell.json", &text);
     let cell = Cell::load(&p).unwrap();

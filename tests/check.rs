@@ -93,11 +93,7 @@ impl Run {
     /// The one error line containing all of `parts`; fails listing every error otherwise.
     fn error_with(&self, parts: &[&str]) -> String {
         let errors = self.errors();
-        errors
-            .iter()
-            .find(|e| parts.iter().all(|p| e.contains(p)))
-            .cloned()
-            .unwrap_or_else(|| panic!("no error line with {parts:?}; errors:\n{}\nstderr: {}", errors.join("\n"), self.stderr))
+        errors.iter().find(|e| parts.iter().all(|p| e.contains(p))).cloned().unwrap_or_else(|| panic!("no error line with {parts:?}; errors:\n{}\nstderr: {}", errors.join("\n"), self.stderr))
     }
 }
 
@@ -422,7 +418,6 @@ fn path_shape_errors() {
     let rep = library(&b.cell, &sol);
     assert!(rep.errors.iter().any(|e| e.contains(&format!("robot {}: missing from the solution", removed["name"].as_str().unwrap()))), "{:?}", rep.errors);
 }
-
 
 /// The p4 solution the README showed before robots were coordinated (planned robot by
 /// robot, no zones, times from the paper's eq. (6)): robots overlap on the shared clock,

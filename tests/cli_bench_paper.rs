@@ -57,10 +57,8 @@ fn steps_1_2_on_p1_give_both_tables_and_the_chart() {
 fn the_full_pipeline_on_p1_plans_via_points() {
     let dir = tempfile::tempdir().unwrap();
     let chart = dir.path().join("figure.png");
-    let out = takt(
-        &["bench", "paper", "--cells", "p1", "--solvers", "takt", "--seconds", "0.5", "--out-dir", dir.path().to_str().unwrap(), "--chart", chart.to_str().unwrap()],
-        &dir.path().join("cache"),
-    );
+    let out =
+        takt(&["bench", "paper", "--cells", "p1", "--solvers", "takt", "--seconds", "0.5", "--out-dir", dir.path().to_str().unwrap(), "--chart", chart.to_str().unwrap()], &dir.path().join("cache"));
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let md = std::fs::read_to_string(dir.path().join("paper.md")).unwrap();
     assert!(md.contains("steps 1–3"), "{md}");
@@ -74,13 +72,9 @@ fn the_full_pipeline_on_p1_plans_via_points() {
 fn bad_options_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_str().unwrap();
-    for (args, says) in [
-        (vec!["--cells", "p9"], "p9"),
-        (vec!["--cells", "p1,p1"], "twice"),
-        (vec!["--solvers", "lkh"], "lkh"),
-        (vec!["--seconds", "0"], "--seconds"),
-        (vec!["--seconds", "-1"], "--seconds"),
-    ] {
+    for (args, says) in
+        [(vec!["--cells", "p9"], "p9"), (vec!["--cells", "p1,p1"], "twice"), (vec!["--solvers", "lkh"], "lkh"), (vec!["--seconds", "0"], "--seconds"), (vec!["--seconds", "-1"], "--seconds")]
+    {
         let mut all = vec!["bench", "paper", "--no-plan", "--out-dir", d];
         all.extend(&args);
         let out = takt(&all, dir.path());

@@ -158,11 +158,8 @@ fn tsplib_sizes_beyond_memory_and_a_node_twice_in_one_set_are_named() {
     std::fs::write(&sets, "NAME : s\nTYPE : GTSP\nDIMENSION : 3\nGTSP_SETS : 1000000000000000\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nEOF\n").unwrap();
     refused(&takt(&["bench", "gtsp", sets.to_str().unwrap(), "--seconds", "1"]), &["GTSP_SETS"]);
     let twice = dir.path().join("twice.gtsp");
-    std::fs::write(
-        &twice,
-        "NAME : t\nTYPE : GTSP\nDIMENSION : 3\nGTSP_SETS : 2\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nGTSP_SET_SECTION\n1 1 1 -1\n2 2 3 -1\nEOF\n",
-    )
-    .unwrap();
+    std::fs::write(&twice, "NAME : t\nTYPE : GTSP\nDIMENSION : 3\nGTSP_SETS : 2\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nGTSP_SET_SECTION\n1 1 1 -1\n2 2 3 -1\nEOF\n")
+        .unwrap();
     refused(&takt(&["bench", "gtsp", twice.to_str().unwrap(), "--seconds", "1"]), &["listed twice in set 1"]);
 }
 
@@ -250,10 +247,7 @@ fn a_mesh_of_degenerate_triangles_gets_one_verdict_from_validate_and_solve() {
     let dir = tempfile::tempdir().unwrap();
     let stl = "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 100 0 0\n  vertex 200 0 0\n endloop\nendfacet\nendsolid t\n";
     std::fs::write(dir.path().join("flat.stl"), stl).unwrap();
-    let text = std::fs::read_to_string(CELL).unwrap().replace(
-        r#"{ "name": "post","#,
-        r#"{ "name": "flat", "mesh": "flat.stl", "pose": { "xyz": [0, 0, 500], "wpr": [0, 0, 0] } }, { "name": "post","#,
-    );
+    let text = std::fs::read_to_string(CELL).unwrap().replace(r#"{ "name": "post","#, r#"{ "name": "flat", "mesh": "flat.stl", "pose": { "xyz": [0, 0, 500], "wpr": [0, 0, 0] } }, { "name": "post","#);
     let cell = dir.path().join("c.cell.json");
     std::fs::write(&cell, text).unwrap();
     let cell = cell.to_str().unwrap();

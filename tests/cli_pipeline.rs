@@ -110,10 +110,8 @@ fn cells_the_pipeline_cannot_use_exit_2() {
     let cache = dir.path().join("cache");
     let text = std::fs::read_to_string("tests/fixtures/cells/two_robots.cell.json").unwrap();
     // A box around R1's base swallows its home configuration.
-    let home = text.replace(
-        r#"{ "name": "table", "box": { "center": [0, 0, 250], "size": [1200, 800, 500] } }"#,
-        r#"{ "name": "cage", "box": { "center": [0, -1800, 1500], "size": [600, 600, 600] } }"#,
-    );
+    let home =
+        text.replace(r#"{ "name": "table", "box": { "center": [0, 0, 250], "size": [1200, 800, 500] } }"#, r#"{ "name": "cage", "box": { "center": [0, -1800, 1500], "size": [600, 600, 600] } }"#);
     assert_ne!(home, text);
     let p = dir.path().join("home.cell.json");
     std::fs::write(&p, home).unwrap();

@@ -104,11 +104,7 @@ fn no_adapter_exits_1_naming_the_package() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("x.png");
     // No Metal on Linux: wgpu finds no adapter at all.
-    let o = Command::new(env!("CARGO_BIN_EXE_takt"))
-        .args(["render", CELL, "--out", png.to_str().unwrap(), "--size", "64x64"])
-        .env("WGPU_BACKEND", "metal")
-        .output()
-        .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_takt")).args(["render", CELL, "--out", png.to_str().unwrap(), "--size", "64x64"]).env("WGPU_BACKEND", "metal").output().unwrap();
     if cfg!(target_os = "linux") {
         assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
         assert!(stderr(&o).contains("mesa-vulkan-drivers"), "{}", stderr(&o));

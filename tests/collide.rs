@@ -651,10 +651,12 @@ fn bench_config_checks() {
         }
     }
     assert!(!near_seed.is_empty());
-    let near: Vec<Joints> = (0..200_000).map(|k| {
-        let q = near_seed[k % near_seed.len()];
-        std::array::from_fn(|j| q[j] + rng.random_range(-0.05..0.05))
-    }).collect();
+    let near: Vec<Joints> = (0..200_000)
+        .map(|k| {
+            let q = near_seed[k % near_seed.len()];
+            std::array::from_fn(|j| q[j] + rng.random_range(-0.05..0.05))
+        })
+        .collect();
     // Best of five runs each: the machine may be shared.
     let best = |f: &mut dyn FnMut() -> usize| -> (f64, usize) {
         let mut out = (f64::MAX, 0);

@@ -188,7 +188,11 @@ fn the_verdict_between_two_targets_does_not_depend_on_the_sampling_step() {
     let (mut lo, mut hi) = (0.10, 0.16);
     for _ in 0..30 {
         let a = 0.5 * (lo + hi);
-        if two_targets(&cell, a).3 > 0.1501 { hi = a } else { lo = a }
+        if two_targets(&cell, a).3 > 0.1501 {
+            hi = a
+        } else {
+            lo = a
+        }
     }
     let a = 0.5 * (lo + hi);
     let (q1, q2, t, d) = two_targets(&cell, a);
@@ -298,7 +302,9 @@ fn excursion(cell: &Cell, sol: &Solution) -> Excursion {
             let pose = PPose::from_parts(p.translation.as_vec3(), glam::Quat::from_mat3(&p.rotation.as_mat3()));
             match &o.shape {
                 ObstacleShape::Box { size, .. } => (pose, SharedShape::new(Cuboid::new((*size * 0.5).as_vec3()))),
-                ObstacleShape::Cylinder { radius, length, .. } => (pose * PPose::from_parts(glam::Vec3::ZERO, glam::Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)), SharedShape::new(Cylinder::new(*length as f32 * 0.5, *radius as f32))),
+                ObstacleShape::Cylinder { radius, length, .. } => {
+                    (pose * PPose::from_parts(glam::Vec3::ZERO, glam::Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)), SharedShape::new(Cylinder::new(*length as f32 * 0.5, *radius as f32)))
+                }
                 ObstacleShape::Mesh { .. } => panic!("meshes are not measured"),
             }
         })

@@ -180,7 +180,17 @@ fn moves(ls: &Ls) -> Vec<(usize, bool)> {
     ls.mn
         .iter()
         .filter(|l| l.starts_with("J P["))
-        .map(|l| (number_after(l, "P[") as usize, if l.contains("FINE") { true } else { assert!(l.contains("CNT100"), "{l}"); false }))
+        .map(|l| {
+            (
+                number_after(l, "P[") as usize,
+                if l.contains("FINE") {
+                    true
+                } else {
+                    assert!(l.contains("CNT100"), "{l}");
+                    false
+                },
+            )
+        })
         .collect()
 }
 

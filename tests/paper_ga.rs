@@ -71,11 +71,8 @@ fn paper_ga_through_the_dispatcher() {
     assert_eq!(a.iterations, b.iterations);
 
     // Everything on vehicle 0, clusters in index order, first options: a poor plan.
-    let naive = Plan {
-        routes: (0..3)
-            .map(|v| if v == 0 { Route { clusters: (0..16).collect(), nodes: (0..16).map(|c| inst.vehicles[0].options[c][0]).collect() } } else { Route::default() })
-            .collect(),
-    };
+    let naive =
+        Plan { routes: (0..3).map(|v| if v == 0 { Route { clusters: (0..16).collect(), nodes: (0..16).map(|c| inst.vehicles[0].options[c][0]).collect() } } else { Route::default() }).collect() };
     naive.check(&inst).unwrap();
     assert!(a.evaluation.objective < evaluate(&inst, &naive, W).objective);
 

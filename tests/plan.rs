@@ -346,11 +346,14 @@ fn the_planner_plans_in_parallel_and_grows_a_small_roadmap() {
     let limits = QueryLimits { max_nodes: 4000, grow_by: 300, ..limits() };
     let (planner, cached) = Planner::new(&cell, &world, &RoadmapParams::with_nodes(3, 1), limits.clone(), Some(dir.path())).unwrap();
     assert_eq!(cached, [false]);
-    let results: Vec<_> = (0..4).into_par_iter().map(|k| {
-        let s = f64::from(k) * 5.0;
-        let (a, b) = (joints_from_deg([-60.0 - s, 10.0, 0.0, 0.0, -30.0, 0.0]), goal());
-        (a, b, planner.plan(0, &a, &b, [None, None]))
-    }).collect();
+    let results: Vec<_> = (0..4)
+        .into_par_iter()
+        .map(|k| {
+            let s = f64::from(k) * 5.0;
+            let (a, b) = (joints_from_deg([-60.0 - s, 10.0, 0.0, 0.0, -30.0, 0.0]), goal());
+            (a, b, planner.plan(0, &a, &b, [None, None]))
+        })
+        .collect();
     for (a, b, r) in &results {
         assert_eq!(r.status, PlanStatus::Exact, "{r:?}");
         for w in r.path(a, b).windows(2) {
@@ -384,7 +387,20 @@ fn bench_prm_validates_every_edge_and_speaks_the_contract() {
     keys.sort_unstable();
     assert_eq!(
         keys,
-        ["build_seconds", "checks_per_second", "collision_checks", "config_checks_per_second", "edges", "fixed_step_checks", "nodes", "robot", "seconds", "segment_checks", "valid_edges", "validate_seconds"]
+        [
+            "build_seconds",
+            "checks_per_second",
+            "collision_checks",
+            "config_checks_per_second",
+            "edges",
+            "fixed_step_checks",
+            "nodes",
+            "robot",
+            "seconds",
+            "segment_checks",
+            "valid_edges",
+            "validate_seconds"
+        ]
     );
     assert!(bench_prm(&cell, "R9", 40, 1).unwrap_err().contains("R1"));
     assert!(bench_prm(&cell, "R1", 0, 1).unwrap_err().contains("nodes"));

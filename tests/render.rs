@@ -83,7 +83,11 @@ fn is_shade_of(p: &image::Rgba<u8>, c: [f32; 3]) -> bool {
     let lin = [p[0], p[1], p[2]].map(srgb_to_linear);
     let n = |v: [f32; 3]| {
         let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        if l < 1e-3 { [0.0; 3] } else { v.map(|x| x / l) }
+        if l < 1e-3 {
+            [0.0; 3]
+        } else {
+            v.map(|x| x / l)
+        }
     };
     let (a, b) = (n(lin), n(c));
     let cos = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];

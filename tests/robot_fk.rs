@@ -76,10 +76,7 @@ fn kr6_matches_ik_anchor_poses() {
             continue;
         }
         let q = joints_from_deg(common::floats(&case["joints"]).try_into().unwrap());
-        let want = Pose::from_translation_quaternion(
-            common::floats(&case["pose"]["translation"]).try_into().unwrap(),
-            common::floats(&case["pose"]["quaternion"]).try_into().unwrap(),
-        );
+        let want = Pose::from_translation_quaternion(common::floats(&case["pose"]["translation"]).try_into().unwrap(), common::floats(&case["pose"]["quaternion"]).try_into().unwrap());
         // The anchors are printed to ~1e-16 relative; 1e-9 holds comfortably.
         assert_pose_close(&model.fk(&q), &want, 1e-9, &format!("KR6 chain FK, case {:?}", case["id"]));
         n += 1;

@@ -8,7 +8,6 @@ mod common;
 use std::path::{Path, PathBuf};
 use takt::robot::{catalog, RobotModel, Shape, TriMesh};
 
-
 /// Containment tolerance of the issue: 1 mm.
 const TOLERANCE: f64 = 1e-3;
 
@@ -40,12 +39,10 @@ fn model_pieces(model: &RobotModel, link: &str) -> Vec<Piece> {
     let l = model.links.iter().find(|l| l.name == link).unwrap_or_else(|| panic!("{}: no link {link}", model.name));
     l.collision
         .iter()
-        .map(|g| {
-            match &g.shape {
-                Shape::Box { half_extents } => Piece { pose: g.origin, half: *half_extents, round: false },
-                Shape::Cylinder { radius, length } => Piece { pose: g.origin, half: glam::DVec3::new(*radius, *radius, length * 0.5), round: true },
-                other => panic!("{}/{link}: the fitted model is made of boxes and cylinders, found {other:?}", model.name),
-            }
+        .map(|g| match &g.shape {
+            Shape::Box { half_extents } => Piece { pose: g.origin, half: *half_extents, round: false },
+            Shape::Cylinder { radius, length } => Piece { pose: g.origin, half: glam::DVec3::new(*radius, *radius, length * 0.5), round: true },
+            other => panic!("{}/{link}: the fitted model is made of boxes and cylinders, found {other:?}", model.name),
         })
         .collect()
 }

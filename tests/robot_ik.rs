@@ -113,10 +113,7 @@ fn shared_cases(parameters: &str, model_name: &str) {
             continue;
         }
         cases += 1;
-        let pose = Pose::from_translation_quaternion(
-            common::floats(&case["pose"]["translation"]).try_into().unwrap(),
-            common::floats(&case["pose"]["quaternion"]).try_into().unwrap(),
-        );
+        let pose = Pose::from_translation_quaternion(common::floats(&case["pose"]["translation"]).try_into().unwrap(), common::floats(&case["pose"]["quaternion"]).try_into().unwrap());
         model.ik(&pose, &mut sols);
         for listed in case["solutions"].as_sequence().unwrap() {
             let want = joints_from_deg(common::floats(listed).try_into().unwrap());

@@ -6,11 +6,8 @@ use takt::robot::spec::RobotSpec;
 use takt::robot::urdf::{load_urdf, UrdfOptions};
 use takt::robot::{fit, load_model, RobotError, Shape};
 
-const SHARED_URDFS: [(&str, &str); 3] = [
-    ("robots/fanuc_r2000ic_165f/r2000ic165f.urdf", "tool0"),
-    ("robots/fanuc_r2000ic_165f/fanuc_official/r2000ic_165f.urdf", "fanuc_flange"),
-    ("robots/abb_irb2400/irb2400.urdf", "tool0"),
-];
+const SHARED_URDFS: [(&str, &str); 3] =
+    [("robots/fanuc_r2000ic_165f/r2000ic165f.urdf", "tool0"), ("robots/fanuc_r2000ic_165f/fanuc_official/r2000ic_165f.urdf", "fanuc_flange"), ("robots/abb_irb2400/irb2400.urdf", "tool0")];
 
 #[test]
 fn shared_urdfs_load_with_their_meshes() {
@@ -68,10 +65,7 @@ fn robot_file_with_wrong_opw_is_rejected() {
     let Some(shared) = common::shared() else { return };
     let dir = tempfile::tempdir().unwrap();
     let urdf = shared.join("robots/abb_irb2400/irb2400.urdf");
-    let json = format!(
-        r#"{{ "format": "takt-robot/1", "urdf": "{}", "opw": {{ "a1": 100, "a2": -135, "c1": 615, "c2": 705, "c3": 755, "c4": 95 }} }}"#,
-        urdf.display()
-    );
+    let json = format!(r#"{{ "format": "takt-robot/1", "urdf": "{}", "opw": {{ "a1": 100, "a2": -135, "c1": 615, "c2": 705, "c3": 755, "c4": 95 }} }}"#, urdf.display());
     std::fs::write(dir.path().join("arm.json"), json).unwrap();
     let err = load_model("arm.json", dir.path()).unwrap_err().to_string();
     assert!(err.contains("do not match the URDF chain"), "{err}");

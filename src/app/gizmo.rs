@@ -77,13 +77,9 @@ impl Gizmo {
         let arrows: Vec<Option<(Pos2, Pos2)>> = AXES.iter().map(|&axis| screen_arrow(view, point, center, axis)).collect();
         let hovered_axis = match (self.drag, pointer) {
             (Some(d), _) => Some(d.axis),
-            (None, Some(p)) => arrows
-                .iter()
-                .enumerate()
-                .filter_map(|(i, a)| a.map(|(s, e)| (i, distance_to_segment(p, s, e))))
-                .filter(|(_, d)| *d <= GRAB_PX)
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .map(|(i, _)| i),
+            (None, Some(p)) => {
+                arrows.iter().enumerate().filter_map(|(i, a)| a.map(|(s, e)| (i, distance_to_segment(p, s, e)))).filter(|(_, d)| *d <= GRAB_PX).min_by(|a, b| a.1.total_cmp(&b.1)).map(|(i, _)| i)
+            }
             _ => None,
         };
         out.hovered = hovered_axis.is_some();

@@ -45,10 +45,7 @@ impl LeanGpu {
     }
 
     fn new(device: &wgpu::Device, target: wgpu::TextureFormat) -> LeanGpu {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("takt lean ui"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/lean_ui.wgsl").into()),
-        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("takt lean ui"), source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/lean_ui.wgsl").into()) });
         let locals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("takt lean ui locals"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -59,11 +56,8 @@ impl LeanGpu {
             }],
         });
         let texture_layout = crate::render::gpu::texture_sampler_layout(device, "takt lean ui atlas");
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("takt lean ui"),
-            bind_group_layouts: &[Some(&locals_layout), Some(&texture_layout)],
-            immediate_size: 0,
-        });
+        let layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("takt lean ui"), bind_group_layouts: &[Some(&locals_layout), Some(&texture_layout)], immediate_size: 0 });
         // egui's blending: premultiplied colour, coverage accumulated in alpha.
         let blend = wgpu::BlendState {
             color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha, operation: wgpu::BlendOperation::Add },
@@ -95,12 +89,8 @@ impl LeanGpu {
             cache: None,
         });
         // The sampler egui-wgpu uses for the font atlas (TextureOptions::LINEAR).
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("takt lean ui atlas"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let sampler =
+            device.create_sampler(&wgpu::SamplerDescriptor { label: Some("takt lean ui atlas"), mag_filter: wgpu::FilterMode::Linear, min_filter: wgpu::FilterMode::Linear, ..Default::default() });
         let locals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("takt lean ui locals"),
             size: 16,

@@ -530,9 +530,7 @@ impl TaktApp {
             return;
         }
         let cell = self.doc.cell();
-        let unreachable = (0..cell.targets.len())
-            .map(|t| !(0..cell.robots.len()).any(|r| cell.targets[t].allows(&cell.robots[r].name) && cell.reach(r, t).is_reachable()))
-            .collect();
+        let unreachable = (0..cell.targets.len()).map(|t| !(0..cell.robots.len()).any(|r| cell.targets[t].allows(&cell.robots[r].name) && cell.reach(r, t).is_reachable())).collect();
         self.checks = (state, unreachable, cell.validate());
     }
 
@@ -810,13 +808,7 @@ impl TaktApp {
             self.modal = Some(Modal::Error { title: "Cannot run the optimiser".into(), lines });
             return;
         }
-        let req = RunRequest {
-            cell: self.doc.cell().clone(),
-            solver: self.st.solver,
-            plan_paths: self.st.plan_paths,
-            threads: self.st.threads,
-            cache_dir: self.st.roadmap_cache.clone(),
-        };
+        let req = RunRequest { cell: self.doc.cell().clone(), solver: self.st.solver, plan_paths: self.st.plan_paths, threads: self.st.threads, cache_dir: self.st.roadmap_cache.clone() };
         let c2 = ctx.clone();
         // The live view needs no more than ~10 frames a second; the solver keeps the rest.
         self.start_worker(Worker::start(req, move || c2.request_repaint_after(LIVE_REPAINT)));

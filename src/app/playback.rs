@@ -203,11 +203,7 @@ mod tests {
         let mut q = home;
         q[0] += 0.5;
         let id = cell.targets[0].id.clone();
-        let path = vec![
-            PathPoint::new(PointKind::Home, home, 0.0),
-            PathPoint::new(PointKind::Target(id.clone()), q, 1.0),
-            PathPoint::new(PointKind::Home, home, 1.0),
-        ];
+        let path = vec![PathPoint::new(PointKind::Home, home, 0.0), PathPoint::new(PointKind::Target(id.clone()), q, 1.0), PathPoint::new(PointKind::Home, home, 1.0)];
         let mut robots = vec![RobotPath { name: cell.robots[0].name.clone(), motion_time: 2.0, busy_time: 2.0, targets: vec![id], path }];
         for r in &cell.robots[1..] {
             robots.push(RobotPath { name: r.name.clone(), motion_time: 0.0, busy_time: 0.0, targets: vec![], path: vec![PathPoint::new(PointKind::Home, r.home, 0.0)] });

@@ -17,14 +17,7 @@ pub fn convergence(ui: &mut Ui, samples: &[Sample], height: f32) {
     }
     let series = |f: fn(&Sample) -> f64| -> PlotPoints<'static> { samples.iter().map(|s| [s.t, f(s)]).collect::<Vec<_>>().into() };
     let last = samples.last().expect("not empty");
-    ui.label(format!(
-        "{} reports; best objective {:.4}, cycle time {:.3} s, total {:.3} s at {:.1} s",
-        samples.len(),
-        last.objective,
-        last.cycle_time,
-        last.total,
-        last.t
-    ));
+    ui.label(format!("{} reports; best objective {:.4}, cycle time {:.3} s, total {:.3} s at {:.1} s", samples.len(), last.objective, last.cycle_time, last.total, last.t));
     Plot::new("convergence")
         // On the panel colour: a filled plot area costs a CPU renderer more than it shows.
         .show_background(false)
@@ -67,9 +60,13 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
                     motion.push(bar.name(format!("{} {name}", cell.robots[rt.robot].name)).fill(shades[motions % 2]).stroke(Stroke::NONE));
                     motions += 1;
                 }
-                Activity::Process => process.push(bar.name(format!("{} at {}", cell.robots[rt.robot].name, s.target.as_deref().unwrap_or("?"))).fill(base.gamma_multiply(0.45)).stroke(Stroke::new(1.0, base))),
+                Activity::Process => {
+                    process.push(bar.name(format!("{} at {}", cell.robots[rt.robot].name, s.target.as_deref().unwrap_or("?"))).fill(base.gamma_multiply(0.45)).stroke(Stroke::new(1.0, base)))
+                }
                 // Waits for a zone: hatched-looking dark bars with the robot's outline.
-                Activity::Wait => wait.push(bar.name(format!("{} waits for a zone", cell.robots[rt.robot].name)).fill(Color32::from_rgb(150, 40, 40).gamma_multiply(0.6)).stroke(Stroke::new(1.0, base))),
+                Activity::Wait => {
+                    wait.push(bar.name(format!("{} waits for a zone", cell.robots[rt.robot].name)).fill(Color32::from_rgb(150, 40, 40).gamma_multiply(0.6)).stroke(Stroke::new(1.0, base)))
+                }
                 Activity::Idle => idle.push(bar.name(format!("{} idle", cell.robots[rt.robot].name)).fill(Color32::from_gray(70).gamma_multiply(0.5)).stroke(Stroke::NONE)),
             }
         }

@@ -333,7 +333,8 @@ impl Viewport {
                 (view_key, px, self.reduced).hash(&mut h);
                 h.finish()
             };
-            ui.painter().set(slot, super::lean_paint::callback(rect, ViewCallback { scene: scene.clone(), camera: self.camera, size: px, key, draft: self.reduced, magnify: scale < 1.0 }, self.lean_paint));
+            ui.painter()
+                .set(slot, super::lean_paint::callback(rect, ViewCallback { scene: scene.clone(), camera: self.camera, size: px, key, draft: self.reduced, magnify: scale < 1.0 }, self.lean_paint));
         } else {
             ui.painter().set(slot, egui::Shape::rect_filled(rect, 0.0, egui::Color32::from_rgb(60, 64, 72)));
             ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, "3D view unavailable: no wgpu adapter", egui::FontId::proportional(16.0), egui::Color32::LIGHT_GRAY);
@@ -417,7 +418,13 @@ impl Viewport {
             let keys: Vec<egui::Key> = i.events.iter().filter_map(|e| if let egui::Event::Key { key, pressed: true, .. } = e { Some(*key) } else { None }).collect();
             (keys, i.modifiers)
         });
-        let step = if mods.shift { NUDGE[1] } else if mods.command { NUDGE[2] } else { NUDGE[0] };
+        let step = if mods.shift {
+            NUDGE[1]
+        } else if mods.command {
+            NUDGE[2]
+        } else {
+            NUDGE[0]
+        };
         for key in keys {
             let delta = match key {
                 egui::Key::ArrowLeft => Some(glam::DVec3::new(-step, 0.0, 0.0)),

@@ -292,8 +292,7 @@ impl EdgeWeightFormat {
 }
 
 const SUPPORTED_TYPES: &str = "EUC_2D, CEIL_2D, GEO, ATT, EXPLICIT";
-const SUPPORTED_FORMATS: &str =
-    "FUNCTION, FULL_MATRIX, UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW, LOWER_DIAG_ROW, UPPER_COL, LOWER_COL, UPPER_DIAG_COL, LOWER_DIAG_COL";
+const SUPPORTED_FORMATS: &str = "FUNCTION, FULL_MATRIX, UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW, LOWER_DIAG_ROW, UPPER_COL, LOWER_COL, UPPER_DIAG_COL, LOWER_DIAG_COL";
 
 /// Largest node count for which a full distance matrix is built (1 GiB of `i32`).
 pub const MAX_MATRIX_NODES: usize = 16_384;
@@ -366,9 +365,8 @@ impl BenchFile {
         for i in 0..n {
             for j in i + 1..n {
                 let d = self.distance(i, j);
-                let d = i32::try_from(d).map_err(|_| {
-                    ReadError::new(&self.path, None, ReadErrorKind::BadWeight(format!("distance {d} between nodes {} and {} does not fit a 32-bit integer", i + 1, j + 1)))
-                })?;
+                let d = i32::try_from(d)
+                    .map_err(|_| ReadError::new(&self.path, None, ReadErrorKind::BadWeight(format!("distance {d} between nodes {} and {} does not fit a 32-bit integer", i + 1, j + 1))))?;
                 m[i * n + j] = d;
                 m[j * n + i] = d;
             }
@@ -669,12 +667,18 @@ impl<'a> Parser<'a> {
             };
             let key_upper = key.to_ascii_uppercase();
             let need_dim = |dim: Option<usize>, section: &'static str| -> Result<usize, ReadError> {
-                dim.ok_or_else(|| ReadError::new(path, Some(line), ReadErrorKind::MissingKeyword(match section {
-                    "NODE_COORD_SECTION" => "DIMENSION (before NODE_COORD_SECTION)",
-                    "EDGE_WEIGHT_SECTION" => "DIMENSION (before EDGE_WEIGHT_SECTION)",
-                    "DISPLAY_DATA_SECTION" => "DIMENSION (before DISPLAY_DATA_SECTION)",
-                    _ => "DIMENSION (before GTSP_SET_SECTION)",
-                })))
+                dim.ok_or_else(|| {
+                    ReadError::new(
+                        path,
+                        Some(line),
+                        ReadErrorKind::MissingKeyword(match section {
+                            "NODE_COORD_SECTION" => "DIMENSION (before NODE_COORD_SECTION)",
+                            "EDGE_WEIGHT_SECTION" => "DIMENSION (before EDGE_WEIGHT_SECTION)",
+                            "DISPLAY_DATA_SECTION" => "DIMENSION (before DISPLAY_DATA_SECTION)",
+                            _ => "DIMENSION (before GTSP_SET_SECTION)",
+                        }),
+                    )
+                })
             };
             match key_upper.as_str() {
                 "NAME" => name = Some(value.to_string()),
@@ -765,9 +769,7 @@ impl<'a> Parser<'a> {
                     }
                     let n = need_dim(dimension, "EDGE_WEIGHT_SECTION")?;
                     let format = ewf.ok_or_else(|| self.err(line, ReadErrorKind::MissingKeyword("EDGE_WEIGHT_FORMAT (before EDGE_WEIGHT_SECTION)")))?;
-                    let cells = format
-                        .cells(n)
-                        .ok_or_else(|| self.err(line, ReadErrorKind::Unusable("EDGE_WEIGHT_SECTION with EDGE_WEIGHT_FORMAT FUNCTION".into())))?;
+                    let cells = format.cells(n).ok_or_else(|| self.err(line, ReadErrorKind::Unusable("EDGE_WEIGHT_SECTION with EDGE_WEIGHT_FORMAT FUNCTION".into())))?;
                     if n > MAX_MATRIX_NODES {
                         return Err(self.err(line, ReadErrorKind::Unusable(format!("DIMENSION {n}: an explicit matrix is read for at most {MAX_MATRIX_NODES} nodes"))));
                     }
@@ -784,11 +786,7 @@ impl<'a> Parser<'a> {
                         }
                         let v = number(path, l, t, || format!("edge weight ({}, {})", i + 1, j + 1))?;
                         if v.fract() != 0.0 || v < 0.0 || v > i32::MAX as f64 {
-                            return Err(ReadError::new(
-                                path,
-                                Some(l),
-                                ReadErrorKind::BadWeight(format!("edge weight ({}, {}) = {t}: must be an integer in 0..={}", i + 1, j + 1, i32::MAX)),
-                            ));
+                            return Err(ReadError::new(path, Some(l), ReadErrorKind::BadWeight(format!("edge weight ({}, {}) = {t}: must be an integer in 0..={}", i + 1, j + 1, i32::MAX))));
                         }
                         let v = v as i32;
                         if format == EdgeWeightFormat::FullMatrix {
@@ -842,10 +840,7 @@ impl<'a> Parser<'a> {
                     }
                     let mut kind = ReadErrorKind::UnknownKeyword(key.to_string());
                     if line == first + 1 {
-                        kind = ReadErrorKind::Unusable(format!(
-                            "neither a TSPLIB file (`KEY : value` lines) nor a Set-I file (line 1 = `name TYPE m`): line 1 is \"{}\"",
-                            trimmed
-                        ));
+                        kind = ReadErrorKind::Unusable(format!("neither a TSPLIB file (`KEY : value` lines) nor a Set-I file (line 1 = `name TYPE m`): line 1 is \"{}\"", trimmed));
                     }
                     return Err(self.err(line, kind));
                 }
@@ -878,18 +873,7 @@ impl<'a> Parser<'a> {
                 return Err(ReadError::new(path, None, ReadErrorKind::MissingSection("GTSP_SET_SECTION")));
             }
         }
-        Ok(BenchFile {
-            path: path.to_path_buf(),
-            name: name.unwrap_or_default(),
-            problem,
-            dimension,
-            edge_weight_type,
-            edge_weight_format,
-            coords,
-            weights,
-            sets,
-            salesmen: None,
-        })
+        Ok(BenchFile { path: path.to_path_buf(), name: name.unwrap_or_default(), problem, dimension, edge_weight_type, edge_weight_format, coords, weights, sets, salesmen: None })
     }
 }
 

@@ -75,9 +75,7 @@ fn at(line_no: usize, column: &str) -> String {
 
 /// A header row: 7 or 8 fields naming the columns in order, any case, `x` not a number.
 fn is_header(fields: &[Field]) -> bool {
-    (fields.len() == 7 || fields.len() == 8)
-        && fields[1].text.parse::<f64>().is_err()
-        && fields.iter().zip(COLUMNS).all(|(f, name)| f.text.eq_ignore_ascii_case(name))
+    (fields.len() == 7 || fields.len() == 8) && fields[1].text.parse::<f64>().is_err() && fields.iter().zip(COLUMNS).all(|(f, name)| f.text.eq_ignore_ascii_case(name))
 }
 
 /// One data row; problems are pushed and `None` returned when it is bad.

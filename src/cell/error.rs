@@ -91,11 +91,7 @@ impl CellError {
     /// The file the error is about.
     pub fn path(&self) -> &Path {
         match self {
-            CellError::Read { path, .. }
-            | CellError::Write { path, .. }
-            | CellError::Syntax { path, .. }
-            | CellError::Data { path, .. }
-            | CellError::Invalid { path, .. } => path,
+            CellError::Read { path, .. } | CellError::Write { path, .. } | CellError::Syntax { path, .. } | CellError::Data { path, .. } | CellError::Invalid { path, .. } => path,
         }
     }
 
@@ -172,11 +168,7 @@ fn order_key(location: &str) -> (u8, usize) {
     let head_len = location.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(location.len());
     let head = &location[..head_len];
     let section = SECTIONS.iter().position(|s| *s == head).map_or(SECTIONS.len() as u8, |i| i as u8);
-    let index = location[head_len..]
-        .strip_prefix('[')
-        .and_then(|rest| rest.split(']').next())
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(0);
+    let index = location[head_len..].strip_prefix('[').and_then(|rest| rest.split(']').next()).and_then(|n| n.parse().ok()).unwrap_or(0);
     (section, index)
 }
 
@@ -188,10 +180,7 @@ mod tests {
     fn one_problem_on_one_line_many_listed() {
         let one = CellError::Invalid { path: "a.cell.json".into(), problems: vec![Problem::new("settings.alpha", "negative")] };
         assert_eq!(one.to_string(), "a.cell.json: settings.alpha: negative");
-        let two = CellError::Invalid {
-            path: "a.cell.json".into(),
-            problems: vec![Problem::new("settings.alpha", "negative"), Problem::new("targets[0] (id \"W\").id", "dup")],
-        };
+        let two = CellError::Invalid { path: "a.cell.json".into(), problems: vec![Problem::new("settings.alpha", "negative"), Problem::new("targets[0] (id \"W\").id", "dup")] };
         assert_eq!(two.to_string(), "a.cell.json: 2 problems:\n  settings.alpha: negative\n  targets[0] (id \"W\").id: dup");
     }
 

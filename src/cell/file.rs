@@ -282,26 +282,14 @@ fn build(doc: CellDoc, origin: &Path, base_dir: &Path, report: &mut Report) -> O
                     None
                 }
             };
-            RobotDraft {
-                base: pose_of(&r.base, &mut memo),
-                tool: pose_of(&r.tool, &mut memo),
-                home: joints_from_deg(r.home.unwrap_or([0.0; 6])),
-                model,
-                doc: r,
-            }
+            RobotDraft { base: pose_of(&r.base, &mut memo), tool: pose_of(&r.tool, &mut memo), home: joints_from_deg(r.home.unwrap_or([0.0; 6])), model, doc: r }
         })
         .collect();
 
     let targets: Vec<Target> = doc
         .targets
         .into_iter()
-        .map(|t| Target {
-            pose: pose_from(t.xyz, t.wpr, &mut memo),
-            id: t.id,
-            process_time: t.process_time,
-            robots: t.robots,
-            spin_step: t.spin_step.map(f64::to_radians),
-        })
+        .map(|t| Target { pose: pose_from(t.xyz, t.wpr, &mut memo), id: t.id, process_time: t.process_time, robots: t.robots, spin_step: t.spin_step.map(f64::to_radians) })
         .collect();
 
     let mut all_meshes = true;
@@ -325,39 +313,22 @@ fn build(doc: CellDoc, origin: &Path, base_dir: &Path, report: &mut Report) -> O
         approach_depth: m_from_mm(s.approach_depth),
     };
 
-    let facts: Vec<RobotFacts> =
-        robots.iter().map(|r| RobotFacts { name: &r.doc.name, model: r.model.as_deref(), base: &r.base, home: &r.home, tool: &r.tool }).collect();
+    let facts: Vec<RobotFacts> = robots.iter().map(|r| RobotFacts { name: &r.doc.name, model: r.model.as_deref(), base: &r.base, home: &r.home, tool: &r.tool }).collect();
     check_all(&facts, &targets, &obstacles, &settings, report);
 
     let all_models = robots.iter().all(|r| r.model.is_some());
     if !(all_models && all_meshes) {
         return None;
     }
-    let robots = robots
-        .into_iter()
-        .filter_map(|r| Some(CellRobot { name: r.doc.name, model_ref: r.doc.model, model: r.model?, base: r.base, home: r.home, tool: r.tool }))
-        .collect();
-    Some(Cell {
-        name: doc.name.unwrap_or_else(|| default_name(origin)),
-        robots,
-        targets,
-        obstacles,
-        settings,
-        meta: doc.meta,
-        path: None,
-        base_dir: base_dir.to_path_buf(),
-        written_wpr: memo,
-    })
+    let robots = robots.into_iter().filter_map(|r| Some(CellRobot { name: r.doc.name, model_ref: r.doc.model, model: r.model?, base: r.base, home: r.home, tool: r.tool })).collect();
+    Some(Cell { name: doc.name.unwrap_or_else(|| default_name(origin)), robots, targets, obstacles, settings, meta: doc.meta, path: None, base_dir: base_dir.to_path_buf(), written_wpr: memo })
 }
 
 /// One obstacle, and false when it is unusable: its shape keys are wrong (it is then a
 /// stand-in box, so the indices of the others stay right for the checks) or its mesh
 /// did not load (it then holds an empty stand-in mesh).
 fn obstacle_from(o: ObstacleDoc, loc: &str, base_dir: &Path, memo: &mut WprMemo, report: &mut Report) -> (Obstacle, bool) {
-    let given: Vec<&str> = [("box", o.box_shape.is_some()), ("cylinder", o.cylinder.is_some()), ("mesh", o.mesh.is_some())]
-        .into_iter()
-        .filter_map(|(k, present)| present.then_some(k))
-        .collect();
+    let given: Vec<&str> = [("box", o.box_shape.is_some()), ("cylinder", o.cylinder.is_some()), ("mesh", o.mesh.is_some())].into_iter().filter_map(|(k, present)| present.then_some(k)).collect();
     if given.len() != 1 {
         let found = if given.is_empty() { "none".to_string() } else { given.join(" and ") };
         report.push(loc, format!("needs exactly one shape: \"box\", \"cylinder\" or \"mesh\" (found {found})"));
@@ -408,11 +379,7 @@ struct ModelCache {
 impl ModelCache {
     fn get(&mut self, model: &ModelRef, base_dir: &Path) -> Result<Arc<RobotModel>, String> {
         match model {
-            ModelRef::Name(name) => self
-                .by_name
-                .entry(name.clone())
-                .or_insert_with(|| robot::load_model(name, base_dir).map_err(|e| e.to_string()))
-                .clone(),
+            ModelRef::Name(name) => self.by_name.entry(name.clone()).or_insert_with(|| robot::load_model(name, base_dir).map_err(|e| e.to_string())).clone(),
             ModelRef::Spec(spec) => spec.build(base_dir).map(Arc::new).map_err(|e| e.to_string()),
         }
     }

@@ -261,19 +261,12 @@ impl fmt::Debug for ObstacleShape {
         match self {
             ObstacleShape::Box { pose, size } => f.debug_struct("Box").field("pose", pose).field("size", size).finish(),
             ObstacleShape::Cylinder { pose, radius, length } => f.debug_struct("Cylinder").field("pose", pose).field("radius", radius).field("length", length).finish(),
-            ObstacleShape::Mesh { file, pose, unit, mesh } => f
-                .debug_struct("Mesh")
-                .field("file", file)
-                .field("pose", pose)
-                .field("unit", unit)
-                .field("triangles", &mesh.triangles.len())
-                .finish(),
+            ObstacleShape::Mesh { file, pose, unit, mesh } => f.debug_struct("Mesh").field("file", file).field("pose", pose).field("unit", unit).field("triangles", &mesh.triangles.len()).finish(),
         }
     }
 }
 
 pub use crate::motion::Metric;
-
 
 /// Solver settings stored with the cell.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -307,16 +300,7 @@ impl Default for Settings {
     /// α = β = 1, `trapezoid` (acceleration-true), 50 mm margin, seed 1, 10 s, approach
     /// corridor 20 mm × 150 mm.
     fn default() -> Self {
-        Self {
-            alpha: 1.0,
-            beta: 1.0,
-            metric: Metric::Trapezoid,
-            safety_margin: 0.050,
-            seed: 1,
-            seconds: 10.0,
-            approach_radius: DEFAULT_APPROACH_RADIUS,
-            approach_depth: DEFAULT_APPROACH_DEPTH,
-        }
+        Self { alpha: 1.0, beta: 1.0, metric: Metric::Trapezoid, safety_margin: 0.050, seed: 1, seconds: 10.0, approach_radius: DEFAULT_APPROACH_RADIUS, approach_depth: DEFAULT_APPROACH_DEPTH }
     }
 }
 
@@ -349,12 +333,7 @@ pub struct Cell {
 
 impl PartialEq for Cell {
     fn eq(&self, other: &Self) -> bool {
-        self.name == other.name
-            && self.robots == other.robots
-            && self.targets == other.targets
-            && self.obstacles == other.obstacles
-            && self.settings == other.settings
-            && self.meta == other.meta
+        self.name == other.name && self.robots == other.robots && self.targets == other.targets && self.obstacles == other.obstacles && self.settings == other.settings && self.meta == other.meta
     }
 }
 

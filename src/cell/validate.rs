@@ -60,11 +60,7 @@ pub(crate) struct RobotFacts<'a> {
 
 /// Every structural problem of `cell`, in file order.
 pub(crate) fn validate_cell(cell: &Cell) -> Vec<Problem> {
-    let robots: Vec<RobotFacts> = cell
-        .robots
-        .iter()
-        .map(|r| RobotFacts { name: &r.name, model: Some(&r.model), base: &r.base, home: &r.home, tool: &r.tool })
-        .collect();
+    let robots: Vec<RobotFacts> = cell.robots.iter().map(|r| RobotFacts { name: &r.name, model: Some(&r.model), base: &r.base, home: &r.home, tool: &r.tool }).collect();
     let mut report = Report::default();
     check_all(&robots, &cell.targets, &cell.obstacles, &cell.settings, &mut report);
     report.into_sorted()
@@ -254,10 +250,7 @@ fn check_settings(s: &Settings, report: &mut Report) {
         if !v.is_finite() {
             report.push(format!("settings.{key}"), not_finite(v));
         } else if !(lo..=1.0).contains(&v) {
-            report.push(
-                format!("settings.{key}"),
-                format!("must be from {} mm to 1000 mm (found {} mm)", num(lo * MM_PER_M), num(v * MM_PER_M)),
-            );
+            report.push(format!("settings.{key}"), format!("must be from {} mm to 1000 mm (found {} mm)", num(lo * MM_PER_M), num(v * MM_PER_M)));
         }
     }
 }

@@ -263,7 +263,11 @@ mod tests {
                 for q in &sols {
                     let ours = arm.config_valid(r, q, None) && obstacles.gun_contact(robot, &gun, q, &[target]).is_none();
                     assert_eq!(ours, world.config_valid(r, q, Some(t)), "target {} at {q:?}", target.id);
-                    if ours { valid += 1 } else { invalid += 1 }
+                    if ours {
+                        valid += 1
+                    } else {
+                        invalid += 1
+                    }
                 }
             }
         }

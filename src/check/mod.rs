@@ -81,10 +81,10 @@ pub mod robots;
 use crate::cell::reach::spin_count;
 use crate::cell::{Cell, CellRobot, Target};
 use crate::collide::{CollideOptions, ToolModel, World};
-use gun::Obstacles;
 use crate::geom::{joints_to_deg, wrap_angle, Joints};
 use crate::motion::MotionModel;
 use crate::solution::{PathPoint, PointKind, Solution};
+use gun::Obstacles;
 use rayon::prelude::*;
 use serde_json::json;
 
@@ -173,7 +173,11 @@ impl CheckReport {
 }
 
 fn finite_or_zero(x: f64) -> f64 {
-    if x.is_finite() { x } else { 0.0 }
+    if x.is_finite() {
+        x
+    } else {
+        0.0
+    }
 }
 
 /// A solution robot entry with a known cell robot.
@@ -250,7 +254,11 @@ fn fmt_joints_deg(q: &Joints) -> String {
 
 fn names(list: impl IntoIterator<Item = impl AsRef<str>>) -> String {
     let v: Vec<String> = list.into_iter().map(|s| s.as_ref().to_string()).collect();
-    if v.is_empty() { "none".to_string() } else { v.join(", ") }
+    if v.is_empty() {
+        "none".to_string()
+    } else {
+        v.join(", ")
+    }
 }
 
 /// Maps the solution's robots onto the cell's: unknown names are input errors, a robot
@@ -260,11 +268,7 @@ fn map_robots<'a>(cell: &'a Cell, sol: &Solution, rep: &mut CheckReport) -> Vec<
     let mut first_seen: Vec<Option<usize>> = vec![None; cell.robots.len()];
     for (i, rp) in sol.robots.iter().enumerate() {
         let Some(r) = cell.robot_index(&rp.name) else {
-            rep.input_errors.push(format!(
-                "robots[{i}]: unknown robot \"{}\" (the cell's robots are {})",
-                rp.name,
-                names(cell.robots.iter().map(|r| &r.name))
-            ));
+            rep.input_errors.push(format!("robots[{i}]: unknown robot \"{}\" (the cell's robots are {})", rp.name, names(cell.robots.iter().map(|r| &r.name))));
             continue;
         };
         match first_seen[r] {
@@ -288,11 +292,7 @@ fn map_robots<'a>(cell: &'a Cell, sol: &Solution, rep: &mut CheckReport) -> Vec<
     }
     let order: Vec<usize> = entries.iter().map(|e| e.robot).collect();
     if rep.errors.is_empty() && order.len() == cell.robots.len() && order.windows(2).any(|w| w[0] > w[1]) {
-        rep.warnings.push(format!(
-            "the robots are not in the cell's order ({} instead of {})",
-            names(entries.iter().map(|e| &e.cell_robot.name)),
-            names(cell.robots.iter().map(|r| &r.name))
-        ));
+        rep.warnings.push(format!("the robots are not in the cell's order ({} instead of {})", names(entries.iter().map(|e| &e.cell_robot.name)), names(cell.robots.iter().map(|r| &r.name))));
     }
     entries
 }
@@ -368,10 +368,8 @@ fn check_path_shape(sol: &Solution, e: &Entry<'_>, rep: &mut CheckReport) {
             if p.kind != PointKind::Home {
                 continue;
             }
-            let off: Vec<String> = (0..6)
-                .filter(|&j| !within((p.joints[j] - robot.home[j]).abs(), HOME_TOL))
-                .map(|j| format!("J{} is {:.4}° instead of {:.4}°", j + 1, deg(p.joints[j]), deg(robot.home[j])))
-                .collect();
+            let off: Vec<String> =
+                (0..6).filter(|&j| !within((p.joints[j] - robot.home[j]).abs(), HOME_TOL)).map(|j| format!("J{} is {:.4}° instead of {:.4}°", j + 1, deg(p.joints[j]), deg(robot.home[j]))).collect();
             if !off.is_empty() {
                 rep.errors.push(format!("robot {}: {} is not the robot's home configuration: {}", rp.name, point_label(path, i), off.join(", ")));
             }
@@ -385,12 +383,7 @@ fn check_path_shape(sol: &Solution, e: &Entry<'_>, rep: &mut CheckReport) {
         })
         .collect();
     if in_path.len() != rp.targets.len() || in_path.iter().zip(&rp.targets).any(|(a, b)| *a != b) {
-        rep.errors.push(format!(
-            "robot {}: the targets list [{}] is not the order of the path's target points [{}]",
-            rp.name,
-            rp.targets.join(", "),
-            in_path.join(", ")
-        ));
+        rep.errors.push(format!("robot {}: the targets list [{}] is not the order of the path's target points [{}]", rp.name, rp.targets.join(", "), in_path.join(", ")));
     }
 }
 
@@ -434,14 +427,7 @@ fn pose_error(robot: &CellRobot, target: &Target, q: &Joints) -> Option<String> 
     let d = tcp.translation_distance(&target.pose);
     if !within(d, POSITION_TOL) {
         let p = tcp.translation * 1000.0;
-        what.push(format!(
-            "the TCP is {:.3} mm from the target (at [{:.1}, {:.1}, {:.1}] mm; tolerance {} mm)",
-            d * 1000.0,
-            p.x,
-            p.y,
-            p.z,
-            POSITION_TOL * 1000.0
-        ));
+        what.push(format!("the TCP is {:.3} mm from the target (at [{:.1}, {:.1}, {:.1}] mm; tolerance {} mm)", d * 1000.0, p.x, p.y, p.z, POSITION_TOL * 1000.0));
     }
     let steps = spin_count(target.spin_step);
     if steps <= 1 {
@@ -457,10 +443,7 @@ fn pose_error(robot: &CellRobot, target: &Target, q: &Joints) -> Option<String> 
             // The TCP's x axis in the target frame: the turn about the approach axis.
             let rel = target.pose.rotation.transpose() * tcp.rotation;
             let spin = rel.x_axis.y.atan2(rel.x_axis.x);
-            let (best, off) = target
-                .spin_angles()
-                .map(|a| (a, wrap_angle(spin - a).abs()))
-                .fold((0.0, f64::INFINITY), |acc, x| if x.1 < acc.1 { x } else { acc });
+            let (best, off) = target.spin_angles().map(|a| (a, wrap_angle(spin - a).abs())).fold((0.0, f64::INFINITY), |acc, x| if x.1 < acc.1 { x } else { acc });
             if !within(off, ANGLE_TOL) {
                 let step = target.spin_step.unwrap_or(0.0);
                 what.push(format!(
@@ -489,10 +472,7 @@ fn check_times(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mut Che
         }
     }
     if let Some(m) = sol.metric.filter(|&m| m != cell.settings.metric) {
-        rep.errors.push(format!(
-            "metric: the solution's times are under the {m} metric, but the cell's settings.metric is {} (solve again, or set the cell's metric to {m})",
-            cell.settings.metric
-        ));
+        rep.errors.push(format!("metric: the solution's times are under the {m} metric, but the cell's settings.metric is {} (solve again, or set the cell's metric to {m})", cell.settings.metric));
     }
     for e in entries {
         let rp = &sol.robots[e.index];
@@ -524,10 +504,7 @@ fn check_times(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mut Che
         // With a target unknown to the cell (an input error) its process time is unknown.
         let known = e.point_targets.iter().all(Option::is_some);
         if known && !within((rp.busy_time - busy).abs(), TIME_TOL) {
-            rep.errors.push(format!(
-                "robot {}: busy_time is {:.4} s, but motion {:.4} s + process {:.4} s + waits {:.4} s = {:.4} s",
-                rp.name, rp.busy_time, motion, process, waits, busy
-            ));
+            rep.errors.push(format!("robot {}: busy_time is {:.4} s, but motion {:.4} s + process {:.4} s + waits {:.4} s = {:.4} s", rp.name, rp.busy_time, motion, process, waits, busy));
         }
         rep.robots.push(RobotFigures { name: rp.name.clone(), motion_time: motion, busy_time: busy, targets: e.point_targets.len() });
     }
@@ -543,13 +520,7 @@ fn check_times(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mut Che
     let figures = [
         ("cycle_time", sol.cycle_time, rep.cycle_time, TIME_TOL, "the largest busy time"),
         ("total_motion", sol.total_motion, rep.total_motion, TIME_TOL * n, "the sum of the motion times"),
-        (
-            "objective",
-            sol.objective,
-            rep.objective,
-            TIME_TOL * (sol.alpha.abs() * n + sol.beta.abs()).max(1.0),
-            "alpha·Σ busy + beta·max busy",
-        ),
+        ("objective", sol.objective, rep.objective, TIME_TOL * (sol.alpha.abs() * n + sol.beta.abs()).max(1.0), "alpha·Σ busy + beta·max busy"),
     ];
     for (name, file, ours, tol, what) in figures {
         if !within((file - ours).abs(), tol) {
@@ -593,7 +564,11 @@ impl<'a> Checker<'a> {
     fn contacts_text(&self, robot: usize, q: &Joints, targets: &[usize]) -> String {
         let mut c: Vec<String> = self.world.config_contacts(robot, q, None).iter().map(|c| c.to_string()).collect();
         c.extend(self.gun_contact(robot, q, targets));
-        if c.is_empty() { "it collides".to_string() } else { c.join(", ") }
+        if c.is_empty() {
+            "it collides".to_string()
+        } else {
+            c.join(", ")
+        }
     }
 }
 
@@ -632,12 +607,7 @@ fn check_collisions(cell: &Cell, sol: &Solution, entries: &[Entry<'_>], rep: &mu
             }
         }
         for to in 1..path.len() {
-            jobs.push(SegmentJob {
-                entry: k,
-                to,
-                with_start: to == 1 && !matches!(path[0].kind, PointKind::Target(_)),
-                with_end: !matches!(path[to].kind, PointKind::Target(_)),
-            });
+            jobs.push(SegmentJob { entry: k, to, with_start: to == 1 && !matches!(path[0].kind, PointKind::Target(_)), with_end: !matches!(path[to].kind, PointKind::Target(_)) });
         }
     }
     rep.segments = jobs.len();

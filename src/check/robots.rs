@@ -71,7 +71,11 @@ impl Span {
     }
 
     fn sample(&self, i: usize) -> Joints {
-        if self.n == 0 { self.a } else { self.at(i as f64 / self.n as f64) }
+        if self.n == 0 {
+            self.a
+        } else {
+            self.at(i as f64 / self.n as f64)
+        }
     }
 
     /// The samples `lo..=hi`: their middle configuration and how far a point moves
@@ -236,20 +240,19 @@ pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<Stri
     for a in 0..robots.len() {
         for b in a + 1..robots.len() {
             let (ra, rb) = (&robots[a], &robots[b]);
-            let pairs: Vec<(usize, usize)> = (0..ra.held.len())
-                .flat_map(|x| (0..rb.held.len()).map(move |y| (x, y)))
-                .filter(|&(x, y)| !ra.held[x].iter().any(|z| rb.held[y].contains(z)))
-                .collect();
-            let hits: Vec<(usize, usize, usize, usize)> = pairs
-                .par_iter()
-                .filter_map(|&(x, y)| first_hit(world, ra.index, &ra.spans[x], rb.index, &rb.spans[y], m).map(|(i, k)| (x, y, i, k)))
-                .collect();
+            let pairs: Vec<(usize, usize)> = (0..ra.held.len()).flat_map(|x| (0..rb.held.len()).map(move |y| (x, y))).filter(|&(x, y)| !ra.held[x].iter().any(|z| rb.held[y].contains(z))).collect();
+            let hits: Vec<(usize, usize, usize, usize)> =
+                pairs.par_iter().filter_map(|&(x, y)| first_hit(world, ra.index, &ra.spans[x], rb.index, &rb.spans[y], m).map(|(i, k)| (x, y, i, k))).collect();
             for &(x, y, i, k) in hits.iter().take(REPORTED_PER_PAIR) {
                 let when = |r: &Robot<'_>, e: usize, i: usize| {
                     let (t0, t1) = r.times[e];
                     let n = r.spans[e].n.max(1);
                     let t = if e % 2 == 1 { t0 + (t1 - t0) * i as f64 / n as f64 } else { t0 };
-                    if e % 2 == 1 { format!("t ≈ {t:.3} s") } else { format!("{t0:.3}–{t1:.3} s") }
+                    if e % 2 == 1 {
+                        format!("t ≈ {t:.3} s")
+                    } else {
+                        format!("{t0:.3}–{t1:.3} s")
+                    }
                 };
                 errors.push(format!(
                     "robots {} and {} interfere (closer than {:.0} mm, no common zone): {} {} (nominal {}) and {} {} (nominal {})",

@@ -103,7 +103,11 @@ pub fn run(a: &CoordArgs) -> Result<(), CliError> {
             searches.push(format!("- {name}: {line}"));
         }
     }
-    let _ = writeln!(md, "\n`robot–robot errors` counts check's lines starting with \"robots\" (at most {} per interfering robot pair, plus one line with the count of the rest).", crate::check::robots::REPORTED_PER_PAIR);
+    let _ = writeln!(
+        md,
+        "\n`robot–robot errors` counts check's lines starting with \"robots\" (at most {} per interfering robot pair, plus one line with the count of the rest).",
+        crate::check::robots::REPORTED_PER_PAIR
+    );
     if !searches.is_empty() {
         let _ = writeln!(md, "\n{}", searches.join("\n"));
     }

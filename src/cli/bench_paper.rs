@@ -161,15 +161,8 @@ pub fn run(a: &PaperArgs) -> Result<(), CliError> {
     let table_path = a.out_dir.join("paper.md");
     let cache = default_cache_dir();
     let worlds = build_worlds(&settings, &cache)?;
-    let jobs: Vec<(usize, SolverKind, Formulation)> =
-        (0..settings.cells.len()).flat_map(|c| settings.solvers.iter().flat_map(move |&s| FORMULATIONS.iter().map(move |&f| (c, s, f)))).collect();
-    eprintln!(
-        "bench paper: {} runs of {} s ({}), {} at a time",
-        jobs.len(),
-        settings.seconds,
-        if settings.plan { "steps 1-3" } else { "steps 1-2" },
-        settings.jobs
-    );
+    let jobs: Vec<(usize, SolverKind, Formulation)> = (0..settings.cells.len()).flat_map(|c| settings.solvers.iter().flat_map(move |&s| FORMULATIONS.iter().map(move |&f| (c, s, f)))).collect();
+    eprintln!("bench paper: {} runs of {} s ({}), {} at a time", jobs.len(), settings.seconds, if settings.plan { "steps 1-3" } else { "steps 1-2" }, settings.jobs);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(settings.jobs).build().map_err(|e| CliError::failed(format!("cannot start threads: {e}")))?;
     let done = Mutex::new(0usize);
     let runs: Vec<Run> = pool.install(|| {

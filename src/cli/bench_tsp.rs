@@ -71,8 +71,7 @@ pub fn gtsp(file: &Path, seconds: f64, seed: u64, threads: usize, iterations: Op
     let data = bench::read(file).map_err(|e| CliError::bad_input(e.to_string()))?;
     let inst = instances::gtsp(&data).map_err(|e| CliError::bad_input(e.to_string()))?;
     let stop = Stop::after(seconds).with_iterations(iterations);
-    let result =
-        solve(SolverKind::Takt, &inst, Weights { alpha: 1.0, beta: 0.0 }, &stop, &options(seed, threads)).map_err(|e| CliError::failed(format!("{}: {e}", file.display())))?;
+    let result = solve(SolverKind::Takt, &inst, Weights { alpha: 1.0, beta: 0.0 }, &stop, &options(seed, threads)).map_err(|e| CliError::failed(format!("{}: {e}", file.display())))?;
     let o = instances::gtsp_outcome(&inst, &result.plan);
     out(&json!({
         "instance": inst.name,

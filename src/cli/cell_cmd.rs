@@ -64,7 +64,15 @@ pub fn validate(path: &Path, json: bool) -> Result<(), CliError> {
 
 fn print_summary(cell: &Cell) {
     out(&format!("{}: valid — \"{}\"", cell.origin().display(), cell.name));
-    out(&format!("  {} robots, {} targets, {} obstacles; metric {}, alpha {}, beta {}", cell.robots.len(), cell.targets.len(), cell.obstacles.len(), cell.settings.metric, cell.settings.alpha, cell.settings.beta));
+    out(&format!(
+        "  {} robots, {} targets, {} obstacles; metric {}, alpha {}, beta {}",
+        cell.robots.len(),
+        cell.targets.len(),
+        cell.obstacles.len(),
+        cell.settings.metric,
+        cell.settings.alpha,
+        cell.settings.beta
+    ));
     for (r, robot) in cell.robots.iter().enumerate() {
         let reachable = (0..cell.targets.len()).filter(|&t| cell.reach(r, t).is_reachable()).count();
         out(&format!("  {:<8} {:<22} reaches {reachable} of {} targets", robot.name, robot.model.name, cell.targets.len()));

@@ -57,11 +57,7 @@ pub fn check(cell_path: &Path, sol_path: &Path, json: bool) -> Result<(), CliErr
             1 => String::new(),
             n => format!(" (and {} more)", n - 1),
         };
-        return Err(CliError::bad_input(format!(
-            "{}: the solution does not fit the cell {}: {first}{more}",
-            sol_path.display(),
-            cell_path.display()
-        )));
+        return Err(CliError::bad_input(format!("{}: the solution does not fit the cell {}: {first}{more}", sol_path.display(), cell_path.display())));
     }
     if errors > 0 {
         let noun = if errors == 1 { "error" } else { "errors" };

@@ -15,7 +15,11 @@ fn model(name: &str) -> Result<Arc<RobotModel>, CliError> {
 /// rounding noise such as -0.000000000001.
 fn tidy(x: f64) -> f64 {
     let r = (x * 1e9).round() / 1e9;
-    if r == 0.0 { 0.0 } else { r }
+    if r == 0.0 {
+        0.0
+    } else {
+        r
+    }
 }
 
 fn xyzwpr(p: &Pose) -> [f64; 6] {
@@ -57,13 +61,7 @@ pub fn fk(robot: &str, joints: &str, tool: Option<&str>, json: bool) -> Result<(
     let q = joints_from_deg(deg);
     if let Some((i, v)) = model.limit_violation(&q) {
         let j = &model.joints[i];
-        eprintln!(
-            "warning: {} = {:.3}° is outside its limits [{:.3}°, {:.3}°]",
-            j.name,
-            v.to_degrees(),
-            j.lower.to_degrees(),
-            j.upper.to_degrees()
-        );
+        eprintln!("warning: {} = {:.3}° is outside its limits [{:.3}°, {:.3}°]", j.name, v.to_degrees(), j.lower.to_degrees(), j.upper.to_degrees());
     }
     let tool_pose = tool.map(|t| parse::pose(t, "--tool")).transpose()?.unwrap_or(Pose::IDENTITY);
     let pose = xyzwpr(&model.fk_tcp(&q, &tool_pose));

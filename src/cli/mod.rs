@@ -333,7 +333,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Ik { robot, pose, tool, json } => kinematics::ik(&robot, &pose, tool.as_deref(), json),
         Command::Fk { robot, joints, tool, json } => kinematics::fk(&robot, &joints, tool.as_deref(), json),
         Command::Robots { json } => kinematics::robots(json),
-        Command::FitCollision { robot, out, boxes, from_visual, add_collision, json } => fit_cmd::run(&fit_cmd::FitArgs { robot: &robot, out: &out, boxes, from_visual, add_collision: &add_collision, json }),
+        Command::FitCollision { robot, out, boxes, from_visual, add_collision, json } => {
+            fit_cmd::run(&fit_cmd::FitArgs { robot: &robot, out: &out, boxes, from_visual, add_collision: &add_collision, json })
+        }
         Command::Validate { cell, json } => cell_cmd::validate(&cell, json),
         Command::Import { cell, csv, out } => cell_cmd::import(&cell, &csv, out.as_deref()),
         Command::Solve { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads, coordination } => {
@@ -341,15 +343,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         }
         Command::Check { cell, solution, json } => check_cmd::check(&cell, &solution, json),
         Command::Demo { name, list, out } => demo::demo(name.as_deref(), list, out.as_deref()),
-        Command::Render { cell, solution, prm, out, size, view, json } => render_cmd::render(&render_cmd::RenderArgs {
-            cell: &cell,
-            solution: solution.as_deref(),
-            prm: prm.as_deref(),
-            out: &out,
-            size: &size,
-            view: &view,
-            json,
-        }),
+        Command::Render { cell, solution, prm, out, size, view, json } => {
+            render_cmd::render(&render_cmd::RenderArgs { cell: &cell, solution: solution.as_deref(), prm: prm.as_deref(), out: &out, size: &size, view: &view, json })
+        }
         Command::Export(args) => export_cmd::run(&args),
         Command::Gui(args) => gui_cmd::run(args),
         Command::Bench { which } => match which {

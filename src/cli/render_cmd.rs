@@ -10,8 +10,8 @@
 //! second frame (steady state: draw, MSAA resolve and readback), PNG encoding.
 
 use super::cell_cmd::cell_error;
-use crate::cell::Cell;
 use super::{out, CliError};
+use crate::cell::Cell;
 use crate::render::headless::{parse_size, save_png, Headless, RenderError};
 use crate::render::{build_scene, OrbitCamera, RoadmapView, SceneInput, ViewPreset};
 use crate::solution::Solution;

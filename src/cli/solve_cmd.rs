@@ -76,8 +76,7 @@ pub fn run(a: SolveArgs) -> Result<(), CliError> {
     }
     let problem = Problem::build(&cell).map_err(|e| CliError::bad_input(format!("{}: {e}", a.cell.display())))?;
 
-    let result = with_progress(&a, seconds, seed, |stop, opts| solve(kind, &problem.instance, weights, stop, opts))
-    .map_err(|e| CliError::failed(format!("{}: {e}", a.cell.display())))?;
+    let result = with_progress(&a, seconds, seed, |stop, opts| solve(kind, &problem.instance, weights, stop, opts)).map_err(|e| CliError::failed(format!("{}: {e}", a.cell.display())))?;
 
     let solution = solution_from_plan(&cell, &problem, &result.plan, weights, solver_info(kind, seed, &result));
     let header = run_header(&cell, kind, &format!("{} iterations in {:.1} s, seed {seed}", result.iterations, result.seconds));
@@ -163,11 +162,7 @@ pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind,
         eprintln!("warning: the roadmap cache could not be written: {e}");
     }
     if !outcome.collision_free() {
-        let list: Vec<String> = outcome
-            .failed
-            .iter()
-            .map(|&(r, x, y)| format!("{}: {} -> {}", cell.robots[r].name, node_name(cell, &problem, r, x), node_name(cell, &problem, r, y)))
-            .collect();
+        let list: Vec<String> = outcome.failed.iter().map(|&(r, x, y)| format!("{}: {} -> {}", cell.robots[r].name, node_name(cell, &problem, r, x), node_name(cell, &problem, r, y))).collect();
         return Err(CliError::failed(format!("{name}: no collision-free path found for {} segment(s): {}", list.len(), list.join("; "))));
     }
     let result = &outcome.result;
@@ -191,16 +186,16 @@ pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind,
 fn run_pipeline(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind, weights: Weights, seconds: f64, seed: u64, mode: Coordination) -> Result<(), CliError> {
     let Planned { solution, coord, cycle_alone, mut header, .. } = planned(a, cell, kind, weights, seconds, seed, mode)?;
     header.push(format!(
-            "coordination {}: {} conflicting stretch pairs between {} robot pairs, {} zones, total wait {:.3} s, cycle {:.3} s alone → {:.3} s ({:.2} s)",
-            mode.name(),
-            coord.conflicts,
-            coord.pairs_in_conflict,
-            coord.zones,
-            coord.total_wait,
-            cycle_alone,
-            solution.cycle_time,
-            coord.seconds
-        ));
+        "coordination {}: {} conflicting stretch pairs between {} robot pairs, {} zones, total wait {:.3} s, cycle {:.3} s alone → {:.3} s ({:.2} s)",
+        mode.name(),
+        coord.conflicts,
+        coord.pairs_in_conflict,
+        coord.zones,
+        coord.total_wait,
+        cycle_alone,
+        solution.cycle_time,
+        coord.seconds
+    ));
     for line in coord.unresolved.iter().take(10) {
         header.push(format!("warning: unresolved: {line}"));
     }

@@ -154,13 +154,7 @@ impl Volumes {
 
     /// The volumes seen from the frame `f` applies to.
     pub fn transformed(&self, f: &Frame) -> Volumes {
-        Volumes {
-            obb: self.obb.transformed(f),
-            obb45: self.obb45.map(|o| o.transformed(f)),
-            cores: self.cores.map(|c| c.map(|c| c.transformed(f))),
-            exact_box: self.exact_box,
-            prim: self.prim,
-        }
+        Volumes { obb: self.obb.transformed(f), obb45: self.obb45.map(|o| o.transformed(f)), cores: self.cores.map(|c| c.map(|c| c.transformed(f))), exact_box: self.exact_box, prim: self.prim }
     }
 }
 
@@ -331,13 +325,21 @@ pub(crate) fn aabb_gap2(ca: Vec3, ha: Vec3, cb: Vec3, hb: Vec3) -> f32 {
 /// `max` as one instruction (`maxps`); the bounds are never NaN.
 #[inline(always)]
 fn fmax(a: f32, b: f32) -> f32 {
-    if a > b { a } else { b }
+    if a > b {
+        a
+    } else {
+        b
+    }
 }
 
 /// `min` as one instruction (`minps`).
 #[inline(always)]
 fn fmin(a: f32, b: f32) -> f32 {
-    if a < b { a } else { b }
+    if a < b {
+        a
+    } else {
+        b
+    }
 }
 
 /// True when the boxes `ca ± ha` and `cb ± hb` overlap.

@@ -190,7 +190,13 @@ fn slices(piece: &Piece) -> Vec<(Option<Slice>, DVec3, f64)> {
     let (axis, core_half) = match prim.core {
         Core::Box => {
             let h = obb.half;
-            let axis = if h.x >= h.y && h.x >= h.z { 0 } else if h.y >= h.z { 1 } else { 2 };
+            let axis = if h.x >= h.y && h.x >= h.z {
+                0
+            } else if h.y >= h.z {
+                1
+            } else {
+                2
+            };
             (axis, h[axis])
         }
         Core::Cylinder { axis, half_len, .. } | Core::Segment { axis, half_len } => (axis, half_len),
@@ -459,13 +465,21 @@ enum Point {
 #[inline]
 fn radius(gap: f32, floor: f32, rate: f32) -> f32 {
     let c = gap - floor;
-    if rate > 0.0 { c / rate } else { f32::INFINITY }
+    if rate > 0.0 {
+        c / rate
+    } else {
+        f32::INFINITY
+    }
 }
 
 /// The gap above `floor` at which a pair at rate `rate` has radius `tau`.
 #[inline]
 fn gap_for(tau: f32, floor: f32, rate: f32) -> f32 {
-    if tau.is_finite() { floor + tau * rate } else { f32::INFINITY }
+    if tau.is_finite() {
+        floor + tau * rate
+    } else {
+        f32::INFINITY
+    }
 }
 
 /// The radius of a constraint being refined: the least so far, and whether some pair's
@@ -615,7 +629,18 @@ impl World {
     /// when that joint moves the pair.
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn refine(&self, best: &mut Best, a: Option<(&Obb, &Prim)>, b: Option<(&Obb, &Prim)>, want: f32, omega: Option<Vec3>, rate: Rate, floor: f32, exact: impl FnOnce() -> f32, inside: impl FnOnce() -> bool) {
+    fn refine(
+        &self,
+        best: &mut Best,
+        a: Option<(&Obb, &Prim)>,
+        b: Option<(&Obb, &Prim)>,
+        want: f32,
+        omega: Option<Vec3>,
+        rate: Rate,
+        floor: f32,
+        exact: impl FnOnce() -> f32,
+        inside: impl FnOnce() -> bool,
+    ) {
         let (gap, dir, prims) = match (a, b, self.options.parry_narrow_phase) {
             (Some(x), Some(y), false) => {
                 let (g, n) = gjk::lower_bound(x.1, x.0, y.1, y.0, want);
@@ -775,7 +800,8 @@ mod tests {
 
     /// The exact distance of constraint `con` at a placement (parry, every pair).
     fn exact(world: &World, r: &RobotEntry, p: &Placement, con: Constraint) -> f32 {
-        let dist = |ka: usize, pose_b: &parry3d::math::Pose, sb: &dyn parry3d::shape::Shape| parry3d::query::distance(&p.piece_pose(r, ka), r.shapes.pieces[ka].shape.as_ref(), pose_b, sb).unwrap().distance;
+        let dist =
+            |ka: usize, pose_b: &parry3d::math::Pose, sb: &dyn parry3d::shape::Shape| parry3d::query::distance(&p.piece_pose(r, ka), r.shapes.pieces[ka].shape.as_ref(), pose_b, sb).unwrap().distance;
         let mut d = f32::INFINITY;
         match con {
             Constraint::Obstacles { body } => {
@@ -901,7 +927,12 @@ mod tests {
             }
         }
         let n = map.edges().len();
-        println!("{n} edges, {valid} valid; evaluations per valid edge {:.1}, per invalid {:.1}; steps per edge {:.0}", ev_valid as f64 / valid as f64, ev_invalid as f64 / (n - valid) as f64, steps as f64 / n as f64);
+        println!(
+            "{n} edges, {valid} valid; evaluations per valid edge {:.1}, per invalid {:.1}; steps per edge {:.0}",
+            ev_valid as f64 / valid as f64,
+            ev_invalid as f64 / (n - valid) as f64,
+            steps as f64 / n as f64
+        );
         let r = &world.robots[0];
         let cons = r.cert.as_ref().unwrap();
         let s = stats::SPLITS.lock().unwrap();

@@ -227,7 +227,15 @@ impl World {
             s[0].place(r, q);
             self.check_placed(r, &s[0], [at_target, None], &mut sink);
         });
-        sink.hits.sort_by_key(|&(body, with)| (body, match with { Hit::Obstacle(k) => (0, k), Hit::SelfBody(b) => (1, b) }));
+        sink.hits.sort_by_key(|&(body, with)| {
+            (
+                body,
+                match with {
+                    Hit::Obstacle(k) => (0, k),
+                    Hit::SelfBody(b) => (1, b),
+                },
+            )
+        });
         sink.hits
             .iter()
             .map(|&(body, with)| Contact {
@@ -358,10 +366,7 @@ impl World {
         match pair_phase(a, &ob, m, !self.options.parry_narrow_phase) {
             Phase::Clear => false,
             Phase::Hit => true,
-            Phase::Exact => {
-                self.exact(a, &ob, m, || (pose(), placed.parry))
-                    || (geom.solid && geom.shape.as_trimesh().is_some_and(|mesh| mesh_contains(mesh, placed.to_local.point(inner()))))
-            }
+            Phase::Exact => self.exact(a, &ob, m, || (pose(), placed.parry)) || (geom.solid && geom.shape.as_trimesh().is_some_and(|mesh| mesh_contains(mesh, placed.to_local.point(inner())))),
         }
     }
 

@@ -162,7 +162,11 @@ pub(crate) fn lower_bound(a: &Prim, oa: &Obb, b: &Prim, ob: &Obb, want: f32) -> 
             return (0.0, Vec3::ZERO);
         }
     }
-    if lb > radii { (lb - radii, dir) } else { (0.0, Vec3::ZERO) }
+    if lb > radii {
+        (lb - radii, dir)
+    } else {
+        (0.0, Vec3::ZERO)
+    }
 }
 
 /// The plane gap of `a` and `b` along the unit axis `u`, either way round: how far the
@@ -367,7 +371,12 @@ mod tests {
                 let h = Vec3::new(rng.random_range(0.01..0.5), rng.random_range(0.01..0.5), rng.random_range(0.005..0.5));
                 (Prim { core: Core::Box, radius: 0.0 }, h, SharedShape::new(Cuboid::new(h)), Mat3::IDENTITY)
             }
-            1 => (Prim { core: Core::Cylinder { axis: 2, radius: r, half_len: hl }, radius: 0.0 }, Vec3::new(r, r, hl), SharedShape::new(Cylinder::new(hl, r)), Mat3::from_rotation_x(std::f32::consts::FRAC_PI_2)),
+            1 => (
+                Prim { core: Core::Cylinder { axis: 2, radius: r, half_len: hl }, radius: 0.0 },
+                Vec3::new(r, r, hl),
+                SharedShape::new(Cylinder::new(hl, r)),
+                Mat3::from_rotation_x(std::f32::consts::FRAC_PI_2),
+            ),
             2 => (Prim { core: Core::Segment { axis: 2, half_len: hl }, radius: r }, Vec3::new(r, r, hl + r), SharedShape::new(Capsule::new_z(hl, r)), Mat3::IDENTITY),
             _ => (Prim { core: Core::Point, radius: r }, Vec3::splat(r), SharedShape::new(Ball::new(r)), Mat3::IDENTITY),
         }

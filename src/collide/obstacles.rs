@@ -84,14 +84,7 @@ impl ObstacleGeom {
         match &o.shape {
             ObstacleShape::Box { size, .. } => {
                 let h = Vec3::new(positive(size.x, "the box size")?, positive(size.y, "the box size")?, positive(size.z, "the box size")?) * 0.5;
-                Ok(ObstacleGeom {
-                    label: label.clone(),
-                    shape: SharedShape::new(Cuboid::new(h)),
-                    local: Frame::IDENTITY,
-                    vol: Volumes::cuboid(Vec3::ZERO, Mat3::IDENTITY, h),
-                    solid: false,
-                    pose,
-                })
+                Ok(ObstacleGeom { label: label.clone(), shape: SharedShape::new(Cuboid::new(h)), local: Frame::IDENTITY, vol: Volumes::cuboid(Vec3::ZERO, Mat3::IDENTITY, h), solid: false, pose })
             }
             ObstacleShape::Cylinder { radius, length, .. } => {
                 let (r, l) = (positive(*radius, "the radius")?, positive(*length, "the length")?);
@@ -138,22 +131,11 @@ impl ObstacleGeom {
                 if live.is_empty() {
                     return Err(empty());
                 }
-                let tri = if live.len() == tri.indices().len() {
-                    tri
-                } else {
-                    TriMesh::new(tri.vertices().to_vec(), live).map_err(|e| bad_mesh(e.to_string()))?
-                };
+                let tri = if live.len() == tri.indices().len() { tri } else { TriMesh::new(tri.vertices().to_vec(), live).map_err(|e| bad_mesh(e.to_string()))? };
                 let solid = mesh_is_closed(tri.indices());
                 let aabb = tri.local_aabb();
                 let half = ((aabb.maxs - aabb.mins) * 0.5).max(Vec3::splat(1e-6));
-                Ok(ObstacleGeom {
-                    label: label.clone(),
-                    shape: SharedShape::new(tri),
-                    local: Frame::IDENTITY,
-                    vol: Volumes::bounded((aabb.mins + aabb.maxs) * 0.5, Mat3::IDENTITY, half),
-                    solid,
-                    pose,
-                })
+                Ok(ObstacleGeom { label: label.clone(), shape: SharedShape::new(tri), local: Frame::IDENTITY, vol: Volumes::bounded((aabb.mins + aabb.maxs) * 0.5, Mat3::IDENTITY, half), solid, pose })
             }
         }
     }

@@ -100,12 +100,7 @@ impl CollideOptions {
     /// Checks the ranges: radii, stand-off and margins finite and ≥ 0, the resolution
     /// finite and > 0.
     pub fn check(&self) -> Result<(), CollideError> {
-        let non_negative = [
-            ("tool_radius", self.tool_radius),
-            ("tool_standoff", self.tool_standoff),
-            ("tip_radius", self.tip_radius),
-            ("self_margin", self.self_margin),
-        ];
+        let non_negative = [("tool_radius", self.tool_radius), ("tool_standoff", self.tool_standoff), ("tip_radius", self.tip_radius), ("self_margin", self.self_margin)];
         for (name, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(CollideError::BadOptions(format!("{name} must be a finite number ≥ 0 (found {v})")));

@@ -3,11 +3,11 @@
 //! `valgrind --tool=callgrind`, with `CG_N` configurations, `CG_NEAR` for
 //! configurations near the body).
 
+use crate::cell::Cell;
 use crate::collide::config::{FirstHit, TipPlaced};
 use crate::collide::world::Placement;
 use crate::collide::World;
 use crate::geom::Joints;
-use crate::cell::Cell;
 use rand::{RngExt, SeedableRng};
 use std::time::Instant;
 
@@ -22,24 +22,86 @@ fn profile_phases() {
     let qs: Vec<Joints> = (0..100_000).map(|_| std::array::from_fn(|j| rng.random_range(lo[j]..hi[j]))).collect();
     let mut p = Placement::default();
     let mut poses = vec![crate::geom::Pose::IDENTITY; r.model.links.len()];
-    let calls = |c: &std::sync::atomic::AtomicU64, f: &mut dyn FnMut()| { let c0 = c.load(std::sync::atomic::Ordering::Relaxed); f(); (c.load(std::sync::atomic::Ordering::Relaxed) - c0) as f64 / qs.len() as f64 };
+    let calls = |c: &std::sync::atomic::AtomicU64, f: &mut dyn FnMut()| {
+        let c0 = c.load(std::sync::atomic::Ordering::Relaxed);
+        f();
+        (c.load(std::sync::atomic::Ordering::Relaxed) - c0) as f64 / qs.len() as f64
+    };
     let (ex, ph) = (&crate::collide::narrow::EXACT_CALLS, &crate::collide::narrow::PHASE_CALLS);
-    let po = calls(ph, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s); });
-    let ps = calls(ph, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_self(r, &p, &mut s); });
-    let eo = calls(ex, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s); });
-    let es = calls(ex, &mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_self(r, &p, &mut s); });
+    let po = calls(ph, &mut || {
+        for q in &qs {
+            p.place(r, q);
+            let mut s = FirstHit::default();
+            world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s);
+        }
+    });
+    let ps = calls(ph, &mut || {
+        for q in &qs {
+            p.place(r, q);
+            let mut s = FirstHit::default();
+            world.check_self(r, &p, &mut s);
+        }
+    });
+    let eo = calls(ex, &mut || {
+        for q in &qs {
+            p.place(r, q);
+            let mut s = FirstHit::default();
+            world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s);
+        }
+    });
+    let es = calls(ex, &mut || {
+        for q in &qs {
+            p.place(r, q);
+            let mut s = FirstHit::default();
+            world.check_self(r, &p, &mut s);
+        }
+    });
     println!("per check: pair phases obstacles {po:.2} self {ps:.2}; parry calls obstacles {eo:.3} self {es:.3}");
     let mut best = [f64::MAX; 5];
     for _ in 0..7 {
-        let time = |f: &mut dyn FnMut()| { let t = Instant::now(); f(); t.elapsed().as_secs_f64() * 1e9 / qs.len() as f64 };
+        let time = |f: &mut dyn FnMut()| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64() * 1e9 / qs.len() as f64
+        };
         let v = [
-            time(&mut || for q in &qs { r.model.fk_links(q, &mut poses); std::hint::black_box(&poses); }),
-            time(&mut || for q in &qs { p.place(r, q); std::hint::black_box(&p); }),
-            time(&mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s); std::hint::black_box(s.found); }),
-            time(&mut || for q in &qs { p.place(r, q); let mut s = FirstHit::default(); world.check_self(r, &p, &mut s); std::hint::black_box(s.found); }),
-            time(&mut || for q in &qs { std::hint::black_box(world.config_valid(0, q, None)); }),
+            time(&mut || {
+                for q in &qs {
+                    r.model.fk_links(q, &mut poses);
+                    std::hint::black_box(&poses);
+                }
+            }),
+            time(&mut || {
+                for q in &qs {
+                    p.place(r, q);
+                    std::hint::black_box(&p);
+                }
+            }),
+            time(&mut || {
+                for q in &qs {
+                    p.place(r, q);
+                    let mut s = FirstHit::default();
+                    world.check_obstacles(r, &p, &TipPlaced::WHOLE, &mut s);
+                    std::hint::black_box(s.found);
+                }
+            }),
+            time(&mut || {
+                for q in &qs {
+                    p.place(r, q);
+                    let mut s = FirstHit::default();
+                    world.check_self(r, &p, &mut s);
+                    std::hint::black_box(s.found);
+                }
+            }),
+            time(&mut || {
+                for q in &qs {
+                    std::hint::black_box(world.config_valid(0, q, None));
+                }
+            }),
         ];
-        for (b, x) in best.iter_mut().zip(v) { *b = b.min(x); }
+        for (b, x) in best.iter_mut().zip(v) {
+            *b = b.min(x);
+        }
     }
     println!("min ns: fk {:.0}, place {:.0}, place+obstacles {:.0}, place+self {:.0}, config_valid {:.0}", best[0], best[1], best[2], best[3], best[4]);
 }
@@ -63,7 +125,12 @@ fn callgrind_random() {
                 seeds.extend(sols.iter().copied());
             }
         }
-        qs = (0..n).map(|k| { let q = seeds[k % seeds.len()]; std::array::from_fn(|j| q[j] + rng.random_range(-0.05..0.05)) }).collect();
+        qs = (0..n)
+            .map(|k| {
+                let q = seeds[k % seeds.len()];
+                std::array::from_fn(|j| q[j] + rng.random_range(-0.05..0.05))
+            })
+            .collect();
     }
     let mut valid = 0;
     for q in &qs {
@@ -113,4 +180,3 @@ fn pair_test_cost() {
         println!("{name}: parry {:.0} ns / {:.0} ns with a 50 mm margin; built-in GJK {:.0} / {:.0} ns ({} {} {} {} hits)", parry0.0, parry5.0, gjk0.0, gjk5.0, parry0.1, parry5.1, gjk0.1, gjk5.1);
     }
 }
-

@@ -51,10 +51,7 @@ impl World {
         if ok.is_none() {
             return vec![Contact { link: e1.name.clone(), with: Contacted::NonFiniteJoints }];
         }
-        pairs
-            .into_iter()
-            .map(|(a, b)| Contact { link: e1.shapes.bodies[a].name.clone(), with: Contacted::Robot { robot: e2.name.clone(), link: e2.shapes.bodies[b].name.clone() } })
-            .collect()
+        pairs.into_iter().map(|(a, b)| Contact { link: e1.shapes.bodies[a].name.clone(), with: Contacted::Robot { robot: e2.name.clone(), link: e2.shapes.bodies[b].name.clone() } }).collect()
     }
 
     /// Calls `hit(body1, body2)` for colliding body pairs until it returns `true`.

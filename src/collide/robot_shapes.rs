@@ -231,7 +231,13 @@ fn snap(rot: Mat3, half: Vec3, axis: usize) -> (Mat3, Vec3, usize) {
     let mut perm = [0usize; 3];
     for (i, c) in cols.iter().enumerate() {
         let a = c.abs();
-        let k = if a.x >= a.y && a.x >= a.z { 0 } else if a.y >= a.z { 1 } else { 2 };
+        let k = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
         if (a[k] - 1.0).abs() > 1e-6 {
             return (rot, half, axis);
         }
@@ -295,10 +301,7 @@ fn link_piece(body: usize, origin: &Pose, shape: &LinkShape) -> Result<Piece, St
                 return Err("a vertex coordinate is not finite".into());
             }
             // parry's hull code may panic on degenerate input; that must be an error.
-            let hull = std::panic::catch_unwind(|| ConvexPolyhedron::from_convex_hull(&points))
-                .ok()
-                .flatten()
-                .ok_or_else(|| "the vertices are degenerate (all in one plane or line)".to_string())?;
+            let hull = std::panic::catch_unwind(|| ConvexPolyhedron::from_convex_hull(&points)).ok().flatten().ok_or_else(|| "the vertices are degenerate (all in one plane or line)".to_string())?;
             let (lo, hi) = hull.points().iter().fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
             let centroid = hull.points().iter().copied().sum::<Vec3>() / hull.points().len() as f32;
             let (axes, h, _) = snap(o.rot, (hi - lo) * 0.5, 2);

@@ -47,7 +47,11 @@ impl World {
     pub fn displacement_bound(&self, robot: usize, a: &Joints, b: &Joints) -> f64 {
         let Some(r) = self.robots.get(robot) else { return f64::INFINITY };
         let d: f64 = (0..6).map(|j| r.shapes.joint_reach[j] * (b[j] - a[j]).abs()).sum();
-        if d.is_finite() { d } else { f64::INFINITY }
+        if d.is_finite() {
+            d
+        } else {
+            f64::INFINITY
+        }
     }
 
     /// The number of equal steps `n ≥ 1` the segment `a → b` is cut into so that no
@@ -55,7 +59,11 @@ impl World {
     pub fn segment_steps(&self, robot: usize, a: &Joints, b: &Joints) -> usize {
         let d = self.displacement_bound(robot, a, b);
         let n = (d / self.options.resolution).ceil();
-        if n.is_finite() { (n as usize).max(1) } else { usize::MAX }
+        if n.is_finite() {
+            (n as usize).max(1)
+        } else {
+            usize::MAX
+        }
     }
 
     /// True when the straight joint-space segment `a → b` of robot `robot` is clear at

@@ -169,10 +169,7 @@ mod tests {
     fn every_mismatch_is_named() {
         let (cell, q) = cell();
         let off = [q[0] + 0.1, q[1], q[2], q[3], q[4], q[5]];
-        let sol = solution(
-            vec![point(PointKind::Via, [0.0; 6]), point(PointKind::Target("W1".into()), off), point(PointKind::Target("W9".into()), q), point(PointKind::Home, [0.2; 6])],
-            "R1",
-        );
+        let sol = solution(vec![point(PointKind::Via, [0.0; 6]), point(PointKind::Target("W1".into()), off), point(PointKind::Target("W9".into()), q), point(PointKind::Home, [0.2; 6])], "R1");
         let ExportError::NotInCell(p) = robots_of(&cell, &sol).unwrap_err() else { panic!("not NotInCell") };
         let all = p.join("\n");
         assert!(all.contains("path[0]: a path starts and ends at home, found a via point"), "{all}");

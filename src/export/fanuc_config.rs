@@ -65,13 +65,7 @@ impl fmt::Display for FanucConfig {
     /// As the LS file writes it: `N U T, 0, 0, 0`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let [t1, t4, t6] = self.turns;
-        write!(
-            f,
-            "{} {} {}, {t1}, {t4}, {t6}",
-            if self.flip { 'F' } else { 'N' },
-            if self.up { 'U' } else { 'D' },
-            if self.front { 'T' } else { 'B' }
-        )
+        write!(f, "{} {} {}, {t1}, {t4}, {t6}", if self.flip { 'F' } else { 'N' }, if self.up { 'U' } else { 'D' }, if self.front { 'T' } else { 'B' })
     }
 }
 

@@ -242,10 +242,7 @@ fn record(n: usize, p: &PathPoint, job: &RobotJob<'_>, controller: &Controller, 
     let body = match opts.positions {
         LsPositions::Joint => {
             let j = controller.joints_deg(&p.joints).map(|v| fixed(v, 3));
-            format!(
-                "{frames}\t\n\tJ1= {:>10} deg,\tJ2= {:>10} deg,\tJ3= {:>10} deg,\n\tJ4= {:>10} deg,\tJ5= {:>10} deg,\tJ6= {:>10} deg\n",
-                j[0], j[1], j[2], j[3], j[4], j[5]
-            )
+            format!("{frames}\t\n\tJ1= {:>10} deg,\tJ2= {:>10} deg,\tJ3= {:>10} deg,\n\tJ4= {:>10} deg,\tJ5= {:>10} deg,\tJ6= {:>10} deg\n", j[0], j[1], j[2], j[3], j[4], j[5])
         }
         LsPositions::Cartesian => {
             let model = &job.robot.model;
@@ -254,10 +251,7 @@ fn record(n: usize, p: &PathPoint, job: &RobotJob<'_>, controller: &Controller, 
             let (xyz, wpr) = tcp.to_xyz_wpr();
             let (x, w) = (xyz.map(|v| fixed(v, 3)), wpr.map(|v| fixed(v, 3)));
             let config = FanucConfig::of(model, &p.joints);
-            format!(
-                "{frames}\t\tCONFIG : '{config}',\n\tX = {:>10}  mm,\tY = {:>10}  mm,\tZ = {:>10}  mm,\n\tW = {:>10} deg,\tP = {:>10} deg,\tR = {:>10} deg\n",
-                x[0], x[1], x[2], w[0], w[1], w[2]
-            )
+            format!("{frames}\t\tCONFIG : '{config}',\n\tX = {:>10}  mm,\tY = {:>10}  mm,\tZ = {:>10}  mm,\n\tW = {:>10} deg,\tP = {:>10} deg,\tR = {:>10} deg\n", x[0], x[1], x[2], w[0], w[1], w[2])
         }
     };
     format!("P[{n}]{{\n   GP1:\n{body}}};\n")

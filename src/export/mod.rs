@@ -37,7 +37,7 @@ pub mod interlocks;
 pub mod kuka_krl;
 mod names;
 
-pub use controller::{Controller, J23, Vendor};
+pub use controller::{Controller, Vendor, J23};
 pub use files::write_files;
 
 use crate::cell::{Cell, CellRobot};

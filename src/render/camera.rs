@@ -102,10 +102,7 @@ impl ViewPreset {
 impl FromStr for ViewPreset {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        ViewPreset::ALL
-            .into_iter()
-            .find(|v| v.name() == s)
-            .ok_or_else(|| format!("unknown view '{s}' (expected iso, top, front or side)"))
+        ViewPreset::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| format!("unknown view '{s}' (expected iso, top, front or side)"))
     }
 }
 

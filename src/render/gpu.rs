@@ -136,12 +136,8 @@ impl InstanceBuffer {
         let len = (bytes.len() as u64).max(16);
         if self.buffer.is_none() || self.capacity < len {
             let capacity = len.next_power_of_two();
-            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: capacity,
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }));
+            self.buffer =
+                Some(device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: capacity, usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false }));
             self.capacity = capacity;
         }
         if !bytes.is_empty() {
@@ -255,19 +251,10 @@ impl Renderer {
                 count: None,
             }],
         });
-        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("takt frame"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame.as_entire_binding() }],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("takt"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let module = |label: &str, body: &str| {
-            device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(label), source: wgpu::ShaderSource::Wgsl(shader_source(body).into()) })
-        };
+        let frame_group =
+            device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("takt frame"), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame.as_entire_binding() }] });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("takt"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let module = |label: &str, body: &str| device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(label), source: wgpu::ShaderSource::Wgsl(shader_source(body).into()) });
         let mesh = module("takt mesh", include_str!("../../shaders/mesh.wgsl"));
         let line = module("takt line", include_str!("../../shaders/line.wgsl"));
         let point = module("takt point", include_str!("../../shaders/point.wgsl"));
@@ -350,16 +337,10 @@ impl Renderer {
                 continue;
             }
             let data = source.mesh_data();
-            let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("takt mesh vertices"),
-                contents: bytemuck::cast_slice(&data.vertices),
-                usage: wgpu::BufferUsages::VERTEX,
-            });
-            let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("takt mesh indices"),
-                contents: bytemuck::cast_slice(&data.indices),
-                usage: wgpu::BufferUsages::INDEX,
-            });
+            let vertices =
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("takt mesh vertices"), contents: bytemuck::cast_slice(&data.vertices), usage: wgpu::BufferUsages::VERTEX });
+            let indices =
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("takt mesh indices"), contents: bytemuck::cast_slice(&data.indices), usage: wgpu::BufferUsages::INDEX });
             self.meshes.insert(key, GpuMesh { vertices, indices, index_count: data.indices.len() as u32, _source: source.clone(), last_used: self.frames });
         }
         // Meshes of a cell that was closed or edited away are dropped after a while.
@@ -376,12 +357,7 @@ impl Renderer {
         let eye = camera.eye();
         // Key light from above, over the viewer's right shoulder.
         let light = (camera.back() + glam::Vec3::new(0.3, -0.2, 1.4)).normalize();
-        let uniform = FrameUniform {
-            view_proj: camera.view_proj(w / h).to_cols_array_2d(),
-            eye: eye.extend(1.0).to_array(),
-            light: light.extend(0.0).to_array(),
-            viewport: [w, h, 1.0 / w, 1.0 / h],
-        };
+        let uniform = FrameUniform { view_proj: camera.view_proj(w / h).to_cols_array_2d(), eye: eye.extend(1.0).to_array(), light: light.extend(0.0).to_array(), viewport: [w, h, 1.0 / w, 1.0 / h] };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniform));
     }
 
@@ -398,10 +374,7 @@ impl Renderer {
                 view,
                 depth_slice: None,
                 resolve_target: resolve,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color { r: bg[0] as f64, g: bg[1] as f64, b: bg[2] as f64, a: 1.0 }),
-                    store: wgpu::StoreOp::Store,
-                },
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r: bg[0] as f64, g: bg[1] as f64, b: bg[2] as f64, a: 1.0 }), store: wgpu::StoreOp::Store },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &target.depth,
@@ -455,19 +428,10 @@ pub fn texture_sampler_layout(device: &wgpu::Device, label: &str) -> wgpu::BindG
             wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
+                ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false },
                 count: None,
             },
-            wgpu::BindGroupLayoutEntry {
-                binding: 1,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                count: None,
-            },
+            wgpu::BindGroupLayoutEntry { binding: 1, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering), count: None },
         ],
     })
 }
@@ -495,13 +459,9 @@ pub struct Blit {
 impl Blit {
     /// A blit into passes whose colour target is `target_format` (single-sample).
     pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat) -> Blit {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("takt blit"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/blit.wgsl").into()),
-        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("takt blit"), source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/blit.wgsl").into()) });
         let layout = texture_sampler_layout(device, "takt blit");
-        let pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("takt blit"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("takt blit"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
         let pipeline = |entry: &str| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("takt blit"),
@@ -520,22 +480,8 @@ impl Blit {
                 cache: None,
             })
         };
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("takt blit"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
-        Blit {
-            copy: pipeline("fs_main"),
-            scale: pipeline("fs_scale"),
-            encode: pipeline("fs_encode"),
-            layout,
-            sampler,
-            srgb_target: target_format.is_srgb(),
-            group: None,
-            encoding: false,
-        }
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor { label: Some("takt blit"), mag_filter: wgpu::FilterMode::Linear, min_filter: wgpu::FilterMode::Linear, ..Default::default() });
+        Blit { copy: pipeline("fs_main"), scale: pipeline("fs_scale"), encode: pipeline("fs_encode"), layout, sampler, srgb_target: target_format.is_srgb(), group: None, encoding: false }
     }
 
     /// Binds `target` as the source (call after creating or resizing the target).

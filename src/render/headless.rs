@@ -133,10 +133,7 @@ impl Headless {
         self.renderer.render(&mut encoder, &target);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo { texture: &target.texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded as u32), rows_per_image: Some(height) },
-            },
+            wgpu::TexelCopyBufferInfo { buffer: &readback, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded as u32), rows_per_image: Some(height) } },
             wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         );
         self.queue.submit([encoder.finish()]);
@@ -164,8 +161,7 @@ impl Headless {
 /// failed write leaves no partial file and an existing file untouched.
 pub fn save_png(img: &image::RgbaImage, path: &Path) -> Result<(), RenderError> {
     let mut bytes = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .map_err(|e| RenderError::Write { path: path.to_path_buf(), source: std::io::Error::other(e.to_string()) })?;
+    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png).map_err(|e| RenderError::Write { path: path.to_path_buf(), source: std::io::Error::other(e.to_string()) })?;
     crate::atomic::write_replacing(path, &bytes, false).map_err(|source| RenderError::Write { path: path.to_path_buf(), source })
 }
 

@@ -132,12 +132,7 @@ impl MeshData {
             }
         }
         MeshData {
-            vertices: mesh
-                .vertices
-                .iter()
-                .zip(&normals)
-                .map(|(p, n)| Vertex { pos: *p, normal: n.normalize_or(Vec3::Z).to_array() })
-                .collect(),
+            vertices: mesh.vertices.iter().zip(&normals).map(|(p, n)| Vertex { pos: *p, normal: n.normalize_or(Vec3::Z).to_array() }).collect(),
             indices: mesh.triangles.iter().flatten().copied().collect(),
         }
     }

@@ -167,19 +167,8 @@ impl RoadmapView {
             return RoadmapView::default();
         };
         let tcp = |q: &Joints| to_vec3(r.tcp_in_world(q).translation);
-        let edges = roadmap
-            .edges()
-            .iter()
-            .enumerate()
-            .filter(|&(e, _)| roadmap.edge_state(e) != EdgeState::Invalid)
-            .map(|(_, e)| [e.a, e.b])
-            .collect();
-        RoadmapView {
-            robot,
-            points: roadmap.nodes().iter().map(tcp).collect(),
-            edges,
-            path: path.map(|p| sample_joint_path(p).into_iter().map(|q| tcp(&q)).collect()).unwrap_or_default(),
-        }
+        let edges = roadmap.edges().iter().enumerate().filter(|&(e, _)| roadmap.edge_state(e) != EdgeState::Invalid).map(|(_, e)| [e.a, e.b]).collect();
+        RoadmapView { robot, points: roadmap.nodes().iter().map(tcp).collect(), edges, path: path.map(|p| sample_joint_path(p).into_iter().map(|q| tcp(&q)).collect()).unwrap_or_default() }
     }
 }
 
@@ -452,9 +441,7 @@ fn add_shape(scene: &mut Scene, pose: &Pose, shape: &Shape, color: [f32; 4]) {
     }
     match shape {
         Shape::Box { half_extents } => scene.add_solid(MeshSource::Box, m * Mat4::from_scale(half_extents.as_vec3() * 2.0), color),
-        Shape::Cylinder { radius, length } => {
-            scene.add_solid(MeshSource::Cylinder, m * Mat4::from_scale(Vec3::new(*radius as f32, *radius as f32, *length as f32)), color)
-        }
+        Shape::Cylinder { radius, length } => scene.add_solid(MeshSource::Cylinder, m * Mat4::from_scale(Vec3::new(*radius as f32, *radius as f32, *length as f32)), color),
         Shape::Capsule { radius, length } => {
             let (r, l) = (*radius as f32, *length as f32);
             scene.add_solid(MeshSource::Cylinder, m * Mat4::from_scale(Vec3::new(r, r, l)), color);
@@ -526,7 +513,13 @@ fn add_target(scene: &mut Scene, pose: &Pose, color: [f32; 3], selected: bool, h
     const RADIUS: f32 = 0.014;
     let p = to_vec3(pose.translation);
     let z = to_vec3(pose.z_axis()).normalize_or(Vec3::Z);
-    let scale = if selected { 1.6 } else if hover { 1.3 } else { 1.0 };
+    let scale = if selected {
+        1.6
+    } else if hover {
+        1.3
+    } else {
+        1.0
+    };
     // The cone's base sits LENGTH behind the spot, its apex on the spot.
     let rot = glam::Quat::from_rotation_arc(Vec3::Z, z);
     let m = Mat4::from_scale_rotation_translation(Vec3::new(RADIUS, RADIUS, LENGTH) * scale, rot, p - z * LENGTH * scale);

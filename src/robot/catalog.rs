@@ -19,11 +19,7 @@ struct Builtin {
 
 macro_rules! builtin {
     ($name:literal) => {
-        Builtin {
-            name: $name,
-            spec: include_str!(concat!("../../assets/robots/", $name, ".robot.json")),
-            urdf: include_str!(concat!("../../assets/robots/", $name, ".urdf")),
-        }
+        Builtin { name: $name, spec: include_str!(concat!("../../assets/robots/", $name, ".robot.json")), urdf: include_str!(concat!("../../assets/robots/", $name, ".urdf")) }
     };
 }
 

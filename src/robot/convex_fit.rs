@@ -463,4 +463,3 @@ mod tests {
         assert_eq!(closed_volume(&v, &t), None);
     }
 }
-

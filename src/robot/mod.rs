@@ -235,10 +235,7 @@ pub fn chain_fk(steps: &[ChainStep], q: &Joints) -> Pose {
 fn step_transform(step: &ChainStep, q: &Joints) -> Pose {
     match step.joint {
         None => step.origin,
-        Some((i, axis)) => Pose {
-            rotation: step.origin.rotation * DMat3::from_axis_angle(axis, q[i]),
-            translation: step.origin.translation,
-        },
+        Some((i, axis)) => Pose { rotation: step.origin.rotation * DMat3::from_axis_angle(axis, q[i]), translation: step.origin.translation },
     }
 }
 

@@ -58,17 +58,7 @@ impl OpwSpec {
     /// To SI parameters.
     pub fn to_params(&self) -> OpwParameters {
         let m = |v: f64| v / crate::geom::MM_PER_M;
-        OpwParameters {
-            a1: m(self.a1),
-            a2: m(self.a2),
-            b: m(self.b),
-            c1: m(self.c1),
-            c2: m(self.c2),
-            c3: m(self.c3),
-            c4: m(self.c4),
-            offsets: self.offsets.map(f64::to_radians),
-            signs: self.signs,
-        }
+        OpwParameters { a1: m(self.a1), a2: m(self.a2), b: m(self.b), c1: m(self.c1), c2: m(self.c2), c3: m(self.c3), c4: m(self.c4), offsets: self.offsets.map(f64::to_radians), signs: self.signs }
     }
 
     /// From SI parameters.
@@ -135,7 +125,23 @@ pub struct RobotSpec {
 impl RobotSpec {
     /// A spec that is just a URDF (everything else defaulted or extracted).
     pub fn for_urdf(urdf: &str) -> Self {
-        RobotSpec { format: None, name: None, display_name: None, vendor: None, urdf: urdf.into(), tip: None, opw: None, accel: None, jerk: None, limits_source: None, payload_kg: None, reach_mm: None, color: None, collision_meshes: None, geometry_source: None }
+        RobotSpec {
+            format: None,
+            name: None,
+            display_name: None,
+            vendor: None,
+            urdf: urdf.into(),
+            tip: None,
+            opw: None,
+            accel: None,
+            jerk: None,
+            limits_source: None,
+            payload_kg: None,
+            reach_mm: None,
+            color: None,
+            collision_meshes: None,
+            geometry_source: None,
+        }
     }
 
     /// Reads a robot file.
@@ -147,10 +153,7 @@ impl RobotSpec {
     /// Parses robot-file text; `path` names it in messages.
     pub fn parse(text: &str, path: &Path) -> Result<Self, RobotError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let spec: RobotSpec = serde_path_to_error::deserialize(de).map_err(|e| RobotError::RobotFile {
-            path: path.to_path_buf(),
-            message: format!("{}: {}", e.path(), e.inner()),
-        })?;
+        let spec: RobotSpec = serde_path_to_error::deserialize(de).map_err(|e| RobotError::RobotFile { path: path.to_path_buf(), message: format!("{}: {}", e.path(), e.inner()) })?;
         if let Some(f) = &spec.format {
             if f != ROBOT_FORMAT {
                 return Err(RobotError::RobotFile { path: path.to_path_buf(), message: format!("format: expected \"{ROBOT_FORMAT}\", found \"{f}\"") });
@@ -173,7 +176,8 @@ impl RobotSpec {
         let file_err = |message: String| RobotError::RobotFile { path: urdf_path.to_path_buf(), message };
         let mut chain = parse_urdf(text, urdf_path, meshes, &UrdfOptions { tip: self.tip.clone(), load_meshes: true })?;
         let collision_fit = match self.collision_meshes.unwrap_or_default() {
-            CollisionMeshes::Fit => fit_links(&mut chain.links, &chain.steps, &FitOptions::default(), super::collision::DEFAULT_BOX_BUDGET).map_err(|message| RobotError::Chain { path: urdf_path.to_path_buf(), message: format!("collision fit: {message}") })?,
+            CollisionMeshes::Fit => fit_links(&mut chain.links, &chain.steps, &FitOptions::default(), super::collision::DEFAULT_BOX_BUDGET)
+                .map_err(|message| RobotError::Chain { path: urdf_path.to_path_buf(), message: format!("collision fit: {message}") })?,
             CollisionMeshes::Convex => Vec::new(),
         };
         let geometry_source = self.geometry_source.clone().unwrap_or_else(|| {
@@ -204,11 +208,7 @@ impl RobotSpec {
             (Some(s), _, _) => s.clone(),
             (None, Some(_), Some(_)) => "accelerations and jerks from the robot file (source not stated)".into(),
             (None, Some(_), None) => format!("accelerations from the robot file (source not stated); jerks assumed: {} × acceleration per second", super::DEFAULT_JERK_FACTOR),
-            (None, None, _) => format!(
-                "assumed: acceleration {} × speed per second, jerk {} × acceleration per second (no published values)",
-                super::DEFAULT_ACCEL_FACTOR,
-                super::DEFAULT_JERK_FACTOR
-            ),
+            (None, None, _) => format!("assumed: acceleration {} × speed per second, jerk {} × acceleration per second (no published values)", super::DEFAULT_ACCEL_FACTOR, super::DEFAULT_JERK_FACTOR),
         };
         let lower = std::array::from_fn(|i| joints[i].lower);
         let upper = std::array::from_fn(|i| joints[i].upper);

@@ -155,10 +155,7 @@ pub fn parse_urdf(text: &str, origin: &Path, meshes: MeshFiles<'_>, options: &Ur
     for &ji in &chain_joints {
         let j = &robot.joints[ji];
         if !(j.origin.xyz.0.iter().chain(&j.origin.rpy.0).all(|v| v.is_finite() && v.abs() < 1e6)) {
-            return Err(chain_err(format!(
-                "joint '{}': origin xyz {:?} rpy {:?} must be finite numbers below 1e6 in magnitude",
-                j.name, j.origin.xyz.0, j.origin.rpy.0
-            )));
+            return Err(chain_err(format!("joint '{}': origin xyz {:?} rpy {:?} must be finite numbers below 1e6 in magnitude", j.name, j.origin.xyz.0, j.origin.rpy.0)));
         }
         let origin = Pose::from_urdf(j.origin.xyz.0, j.origin.rpy.0);
         let joint = match j.joint_type {
@@ -173,16 +170,10 @@ pub fn parse_urdf(text: &str, origin: &Path, meshes: MeshFiles<'_>, options: &Ur
                     return Err(chain_err(format!("joint '{}': limits lower={} upper={} are not a valid range", j.name, l.lower, l.upper)));
                 }
                 if l.lower.abs().max(l.upper.abs()) > MAX_JOINT_LIMIT {
-                    return Err(chain_err(format!(
-                        "joint '{}': limits lower={} upper={} rad reach beyond ±{MAX_JOINT_LIMIT:.1} rad (±10 turns), more than any arm's joint",
-                        j.name, l.lower, l.upper
-                    )));
+                    return Err(chain_err(format!("joint '{}': limits lower={} upper={} rad reach beyond ±{MAX_JOINT_LIMIT:.1} rad (±10 turns), more than any arm's joint", j.name, l.lower, l.upper)));
                 }
                 if !(l.velocity.is_finite() && (MIN_JOINT_SPEED..=MAX_JOINT_SPEED).contains(&l.velocity)) {
-                    return Err(chain_err(format!(
-                        "joint '{}': velocity limit {} rad/s must be a number from {MIN_JOINT_SPEED} to {MAX_JOINT_SPEED} rad/s",
-                        j.name, l.velocity
-                    )));
+                    return Err(chain_err(format!("joint '{}': velocity limit {} rad/s must be a number from {MIN_JOINT_SPEED} to {MAX_JOINT_SPEED} rad/s", j.name, l.velocity)));
                 }
                 joints.push((j.name.clone(), l.lower, l.upper, l.velocity));
                 Some((joints.len() - 1, axis.normalize()))
@@ -326,14 +317,7 @@ fn default_tip<'a>(robot: &'a urdf_rs::Robot, parent_joint: &HashMap<&'a str, us
     }
 }
 
-fn shape_of(
-    g: &urdf_rs::Geometry,
-    link: &str,
-    urdf: &Path,
-    meshes: MeshFiles<'_>,
-    options: &UrdfOptions,
-    cache: &mut HashMap<PathBuf, Arc<TriMesh>>,
-) -> Result<Option<Shape>, RobotError> {
+fn shape_of(g: &urdf_rs::Geometry, link: &str, urdf: &Path, meshes: MeshFiles<'_>, options: &UrdfOptions, cache: &mut HashMap<PathBuf, Arc<TriMesh>>) -> Result<Option<Shape>, RobotError> {
     let bad = |what: String| RobotError::Chain { path: urdf.to_path_buf(), message: format!("link '{link}': {what}") };
     let positive = |name: &str, v: f64| if v.is_finite() && v > 0.0 { Ok(v) } else { Err(bad(format!("{name} {v} must be a positive number"))) };
     Ok(Some(match g {

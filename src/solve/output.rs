@@ -17,15 +17,7 @@ pub fn solution_from_plan(cell: &Cell, problem: &Problem, plan: &Plan, weights: 
 /// The solution of `cell` for `plan`, with the via points `via(robot, from, to)` of
 /// every edge between path points; segment times come from the metric along the
 /// points, so a planned edge's time is the time of its path.
-pub fn solution_with_paths(
-    cell: &Cell,
-    problem: &Problem,
-    plan: &Plan,
-    weights: Weights,
-    solver: SolverInfo,
-    via: &dyn Fn(usize, NodeId, NodeId) -> Vec<Joints>,
-    collision_free: bool,
-) -> Solution {
+pub fn solution_with_paths(cell: &Cell, problem: &Problem, plan: &Plan, weights: Weights, solver: SolverInfo, via: &dyn Fn(usize, NodeId, NodeId) -> Vec<Joints>, collision_free: bool) -> Solution {
     let inst = &problem.instance;
     let robots = plan
         .routes

@@ -174,7 +174,17 @@ pub fn run<P: EdgePlanner>(problem: &mut Problem, world: &World, planner: &P, we
 /// starts from `initial` (a plan feasible for the changed problem), the edges `previous`
 /// decided stay decided (their costs are in `problem` already), and its counts go on.
 #[allow(clippy::too_many_arguments)]
-pub fn resume<P: EdgePlanner>(problem: &mut Problem, world: &World, planner: &P, weights: Weights, stop: &Stop, opts: &SolverOptions, popts: &PipelineOptions, previous: PipelineResult, initial: Plan) -> Result<PipelineResult, SolveError> {
+pub fn resume<P: EdgePlanner>(
+    problem: &mut Problem,
+    world: &World,
+    planner: &P,
+    weights: Weights,
+    stop: &Stop,
+    opts: &SolverOptions,
+    popts: &PipelineOptions,
+    previous: PipelineResult,
+    initial: Plan,
+) -> Result<PipelineResult, SolveError> {
     let opts = SolverOptions { initial: Some(initial), ..opts.clone() };
     let counts = (previous.edges_checked, previous.edges_planned);
     run_from(problem, world, planner, weights, stop, &opts, popts, previous.edges, counts)

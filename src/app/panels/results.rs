@@ -29,10 +29,8 @@ pub fn show(ui: &mut Ui, cell: &Cell, shown: Option<&Shown>, live: bool, stale: 
         ui.end_row();
         if let Some(m) = sol.metric {
             ui.label("Clock");
-            ui.label(format!("{m}: stops at every path point")).on_hover_text(format!(
-                "{}. The built-in robots' accelerations and jerks are assumed (vendors publish none): see `takt robots`.",
-                m.describe()
-            ));
+            ui.label(format!("{m}: stops at every path point"))
+                .on_hover_text(format!("{}. The built-in robots' accelerations and jerks are assumed (vendors publish none): see `takt robots`.", m.describe()));
             ui.end_row();
         }
         ui.label("Total motion");

@@ -97,11 +97,7 @@ fn robot_body(ui: &mut Ui, doc: &mut Document, r: usize, robot: &CellRobot, mode
         }
     });
     let (txyz, twpr) = robot.tool.to_xyz_wpr();
-    ui.label(RichText::new(format!(
-        "Tool (flange ➡ TCP): {:.0}, {:.0}, {:.0} mm; {:.1}, {:.1}, {:.1}°",
-        txyz[0], txyz[1], txyz[2], twpr[0], twpr[1], twpr[2]
-    ))
-    .weak());
+    ui.label(RichText::new(format!("Tool (flange ➡ TCP): {:.0}, {:.0}, {:.0} mm; {:.1}, {:.1}, {:.1}°", txyz[0], txyz[1], txyz[2], twpr[0], twpr[1], twpr[2])).weak());
     ui.collapsing("Tool", |ui| {
         if let Some((p, w)) = pose_row(ui, ("tool", r), &format!("{name} tool"), txyz, twpr) {
             let pose = Pose::from_xyz_wpr(p, w);

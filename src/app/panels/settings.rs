@@ -96,8 +96,7 @@ pub fn show(ui: &mut Ui, doc: &mut Document, st: &mut UiState) {
         name(&r, egui::Role::Slider, "search threads");
         ui.end_row();
     });
-    ui.checkbox(&mut st.plan_paths, "Plan collision-free paths (step 3: PRM, via points)")
-        .on_hover_text("Off: steps 1–2 only, straight joint-space segments that are not collision-checked");
+    ui.checkbox(&mut st.plan_paths, "Plan collision-free paths (step 3: PRM, via points)").on_hover_text("Off: steps 1–2 only, straight joint-space segments that are not collision-checked");
     ui.label(RichText::new("Weights, metric, time limit, seed and margin are saved with the cell.").weak());
 }
 

@@ -91,7 +91,13 @@ fn row(ui: &mut Ui, doc: &mut Document, st: &mut UiState, i: usize, robots: &[St
     let is_sel = st.selection == Some(Selection::Target(i));
     ui.horizontal(|ui| {
         ui.set_height(ROW - 2.0);
-        let mark = if unreachable { RichText::new("⚠").color(WARN) } else if is_sel { RichText::new("▶").strong() } else { RichText::new("·") };
+        let mark = if unreachable {
+            RichText::new("⚠").color(WARN)
+        } else if is_sel {
+            RichText::new("▶").strong()
+        } else {
+            RichText::new("·")
+        };
         let r = ui.add_sized([18.0, 18.0], egui::Button::new(mark).frame(false).selected(is_sel));
         let r = if unreachable { r.on_hover_text("No robot reaches this target (joint limits, allowed robots)") } else { r.on_hover_text("Select") };
         if r.clicked() {

@@ -52,12 +52,8 @@ pub(crate) fn png(runs: &[Run], s: &Settings) -> Result<Vec<u8>, String> {
 /// One panel: `solver`'s `metric` for every cell and weighting.
 fn panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, runs: &[Run], cells: &[&str], solver: SolverKind, metric: &Metric, top: f64) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let n = cells.len() as f64;
-    let mut chart = ChartBuilder::on(area)
-        .caption(format!("{}: {} (s)", solver.name(), metric.0), (FONT, 24))
-        .margin(14)
-        .x_label_area_size(34)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..n, 0.0..top)?;
+    let mut chart =
+        ChartBuilder::on(area).caption(format!("{}: {} (s)", solver.name(), metric.0), (FONT, 24)).margin(14).x_label_area_size(34).y_label_area_size(60).build_cartesian_2d(0.0..n, 0.0..top)?;
     // Ticks every half slot: the slot centres carry the cell names.
     let label = |x: &f64| {
         let i = x.floor() as usize;
@@ -90,8 +86,7 @@ fn panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, runs: &[Run], cells:
                 Some((i as f64 + (1.0 - GROUP) / 2.0 + k as f64 * bar, v))
             })
             .collect();
-        chart
-            .draw_series(bars.iter().map(|&(x, v)| Rectangle::new([(x + 0.01, 0.0), (x + bar - 0.01, v)], color.filled())))?;
+        chart.draw_series(bars.iter().map(|&(x, v)| Rectangle::new([(x + 0.01, 0.0), (x + bar - 0.01, v)], color.filled())))?;
         chart.draw_series(bars.iter().map(|&(x, v)| Text::new(value_label(v), (x + bar / 2.0, v), value_style.clone())))?;
     }
     Ok(())

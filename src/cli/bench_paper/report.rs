@@ -90,7 +90,8 @@ pub(crate) fn changes(runs: &[Run]) -> Vec<Change> {
 /// The whole report: what was run, every run, the changes, the chart.
 pub(crate) fn markdown(runs: &[Run], s: &Settings, command: &str, chart: &Path, table: &Path) -> String {
     let mut m = String::new();
-    let steps = if s.plan { "steps 1–3 (paths clear of the obstacles, with via points; robots not coordinated, the paper's setting)" } else { "steps 1–2 (--no-plan: segments not collision-checked)" };
+    let steps =
+        if s.plan { "steps 1–3 (paths clear of the obstacles, with via points; robots not coordinated, the paper's setting)" } else { "steps 1–2 (--no-plan: segments not collision-checked)" };
     let _ = writeln!(m, "# The paper's comparison: min-sum, min-max and sum-max weightings (`takt bench paper`)\n");
     let _ = writeln!(
         m,
@@ -111,11 +112,8 @@ pub(crate) fn markdown(runs: &[Run], s: &Settings, command: &str, chart: &Path, 
         let (f, name) = (r.formulation, r.solver.name());
         match &r.outcome {
             Ok(x) => {
-                let _ = writeln!(
-                    m,
-                    "| {} | {name} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {} | {:.1} |",
-                    r.cell, f.name, f.alpha, f.beta, x.cycle_time, x.total_motion, x.objective, x.vias, x.seconds
-                );
+                let _ =
+                    writeln!(m, "| {} | {name} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {} | {:.1} |", r.cell, f.name, f.alpha, f.beta, x.cycle_time, x.total_motion, x.objective, x.vias, x.seconds);
             }
             Err(e) => {
                 let _ = writeln!(m, "| {} | {name} | {} | {} | {} | failed: {} | | | | |", r.cell, f.name, f.alpha, f.beta, e.replace('|', "/"));

@@ -132,11 +132,7 @@ pub fn coordinate(cell: &Cell, world: &World, solution: &mut Solution, mode: Coo
 pub fn coordinate_memo(cell: &Cell, world: &World, solution: &mut Solution, mode: Coordination, memo: Option<&ConflictMemo>) -> Result<CoordReport, String> {
     let started = std::time::Instant::now();
     let mut report = CoordReport::default();
-    let index: Vec<usize> = solution
-        .robots
-        .iter()
-        .map(|r| cell.robot_index(&r.name).ok_or_else(|| format!("robot {} is not in cell {}", r.name, cell.name)))
-        .collect::<Result<_, _>>()?;
+    let index: Vec<usize> = solution.robots.iter().map(|r| cell.robot_index(&r.name).ok_or_else(|| format!("robot {} is not in cell {}", r.name, cell.name))).collect::<Result<_, _>>()?;
     solution.interlocks.clear();
     for r in &mut solution.robots {
         for p in &mut r.path {

@@ -123,10 +123,7 @@ fn random_zone_layouts_never_hold_and_wait_nor_deadlock() {
 #[test]
 fn hold_and_wait_is_rejected_and_deadlocks() {
     // Robot 0 holds zone 0 and then asks for zone 1; robot 1 the other way round.
-    let plan = vec![
-        vec![(vec![0], vec![]), (vec![1], vec![]), (vec![], vec![0, 1])],
-        vec![(vec![1], vec![]), (vec![0], vec![]), (vec![], vec![0, 1])],
-    ];
+    let plan = vec![vec![(vec![0], vec![]), (vec![1], vec![]), (vec![], vec![0, 1])], vec![(vec![1], vec![]), (vec![0], vec![]), (vec![], vec![0, 1])]];
     assert!(hold_and_wait(&plan).is_err());
     let tracks: Vec<Track> = plan
         .iter()
@@ -228,7 +225,8 @@ fn the_memo_answers_as_the_queries_do_in_either_direction() {
     let world = World::new(&cell).unwrap();
     let m = world.safety_margin();
     let mut rng = rand::rngs::StdRng::seed_from_u64(21);
-    let mut rand_path = |n: usize| -> Vec<Joints> { (0..n).map(|_| joints_from_deg(std::array::from_fn(|j| if j < 3 { rng.random_range(-50.0..50.0) } else { rng.random_range(-90.0..90.0) }))).collect() };
+    let mut rand_path =
+        |n: usize| -> Vec<Joints> { (0..n).map(|_| joints_from_deg(std::array::from_fn(|j| if j < 3 { rng.random_range(-50.0..50.0) } else { rng.random_range(-90.0..90.0) }))).collect() };
     let (pa, pb) = (rand_path(6), rand_path(5));
     let va = conflicts::PathView { robot: 0, points: &pa };
     let vb = conflicts::PathView { robot: 1, points: &pb };

@@ -37,9 +37,15 @@ pub struct Deadlock {
 
 enum State {
     /// Moving to point `to`, arriving at `at`.
-    Moving { to: usize, at: f64 },
+    Moving {
+        to: usize,
+        at: f64,
+    },
     /// At point `p`, requesting its acquire list since `since`.
-    Requesting { p: usize, since: f64 },
+    Requesting {
+        p: usize,
+        since: f64,
+    },
     Done,
 }
 
@@ -141,4 +147,3 @@ pub fn simulate(tracks: &[Track], zones: usize, rank: &[usize]) -> Result<Timeli
     }
     Ok(Timeline { waits, finish, arrive })
 }
-

@@ -102,11 +102,7 @@ pub fn schedule(zones: &[Zone], points: &[usize]) -> Vec<Vec<(Vec<usize>, Vec<us
     let mut out: Vec<Vec<(Vec<usize>, Vec<usize>)>> = points.iter().map(|&n| vec![(Vec::new(), Vec::new()); n]).collect();
     for (r, plan) in out.iter_mut().enumerate() {
         // (interval, zone) on robot r, by start.
-        let mut mine: Vec<(Interval, usize)> = zones
-            .iter()
-            .enumerate()
-            .flat_map(|(z, zone)| (0..2).filter(move |&k| zone.robots[k] == r).map(move |k| (zone.stretch[k], z)))
-            .collect();
+        let mut mine: Vec<(Interval, usize)> = zones.iter().enumerate().flat_map(|(z, zone)| (0..2).filter(move |&k| zone.robots[k] == r).map(move |k| (zone.stretch[k], z))).collect();
         mine.sort_unstable();
         let mut k = 0;
         while k < mine.len() {
@@ -153,11 +149,7 @@ mod tests {
 
     #[test]
     fn overlapping_zones_of_a_robot_are_acquired_at_once() {
-        let zones = vec![
-            Zone { robots: [0, 1], stretch: [(1, 3), (2, 4)] },
-            Zone { robots: [0, 2], stretch: [(2, 5), (1, 2)] },
-            Zone { robots: [0, 2], stretch: [(5, 6), (3, 4)] },
-        ];
+        let zones = vec![Zone { robots: [0, 1], stretch: [(1, 3), (2, 4)] }, Zone { robots: [0, 2], stretch: [(2, 5), (1, 2)] }, Zone { robots: [0, 2], stretch: [(5, 6), (3, 4)] }];
         let s = schedule(&zones, &[8, 6, 6]);
         assert_eq!(s[0][1].0, vec![0, 1], "one group on robot 0: acquired together at its first point");
         assert_eq!(s[0][3].1, vec![0]);

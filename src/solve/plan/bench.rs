@@ -104,5 +104,9 @@ fn config_rate(world: &World, robot: usize, seed: u64) -> f64 {
     let valid = qs.iter().filter(|q| world.config_valid(robot, q, None)).count();
     std::hint::black_box(valid);
     let s = t.elapsed().as_secs_f64();
-    if s > 0.0 { qs.len() as f64 / s } else { 0.0 }
+    if s > 0.0 {
+        qs.len() as f64 / s
+    } else {
+        0.0
+    }
 }

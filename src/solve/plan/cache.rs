@@ -75,7 +75,14 @@ impl Roadmap {
     /// [`Roadmap::load_or_build`] reporting to `progress` (a [`RoadmapStage::Loaded`]
     /// report, or those of [`Roadmap::build_reporting`]); the roadmap keeps reporting
     /// there ([`Roadmap::set_progress`]).
-    pub fn load_or_build_reporting(cell: &Cell, world: &World, robot: usize, params: &RoadmapParams, cache_dir: Option<&Path>, progress: Option<Sender<RoadmapProgress>>) -> Result<(Roadmap, bool), PlanError> {
+    pub fn load_or_build_reporting(
+        cell: &Cell,
+        world: &World,
+        robot: usize,
+        params: &RoadmapParams,
+        cache_dir: Option<&Path>,
+        progress: Option<Sender<RoadmapProgress>>,
+    ) -> Result<(Roadmap, bool), PlanError> {
         let Some(dir) = cache_dir else { return Ok((Roadmap::build_reporting(cell, world, robot, params, progress)?, false)) };
         let mut map = Roadmap::empty(cell, world, robot, params)?;
         let path = dir.join(file_name(map.key));

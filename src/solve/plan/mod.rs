@@ -101,6 +101,7 @@ mod sample;
 pub mod simplify;
 mod space;
 
+pub use crate::solve::stop::{RoadmapProgress, RoadmapStage};
 pub use bench::{bench_prm, PrmBenchReport};
 pub use cache::{default_cache_dir, CACHE_FORMAT_VERSION};
 pub use depart::DEPART_DISTANCES;
@@ -109,7 +110,6 @@ pub use error::PlanError;
 pub use key::{roadmap_key, Fnv1a};
 pub use params::{QueryLimits, RoadmapParams};
 pub use planner::{Frugal, Planner};
-pub use crate::solve::stop::{RoadmapProgress, RoadmapStage};
 pub use result::{PlanResult, PlanStats, PlanStatus};
 pub use roadmap::Roadmap;
 pub use space::JointSpace;

@@ -30,7 +30,14 @@ impl<'w> Planner<'w> {
     /// [`Planner::new`] with every roadmap reporting to `progress` while it is built or
     /// loaded, and later while queries check its edges or grow it
     /// ([`Roadmap::set_progress`]); the reports name the robot.
-    pub fn new_reporting(cell: &Cell, world: &'w World, params: &RoadmapParams, limits: QueryLimits, cache_dir: Option<&Path>, progress: Option<Sender<RoadmapProgress>>) -> Result<(Planner<'w>, Vec<bool>), PlanError> {
+    pub fn new_reporting(
+        cell: &Cell,
+        world: &'w World,
+        params: &RoadmapParams,
+        limits: QueryLimits,
+        cache_dir: Option<&Path>,
+        progress: Option<Sender<RoadmapProgress>>,
+    ) -> Result<(Planner<'w>, Vec<bool>), PlanError> {
         limits.check()?;
         let mut maps = Vec::with_capacity(cell.robots.len());
         let mut cached = Vec::with_capacity(cell.robots.len());

@@ -128,7 +128,17 @@ impl<'a> Query<'a> {
             return Err(PlanResult { status: PlanStatus::Exact, via: Vec::new(), time: stats.raw_time, stats });
         }
         stats.edges_invalid += 1;
-        let mut q = Query { world, goal, limits, ends: vec![(*start, Side::Start, exempt[0]), (*goal, Side::Goal, exempt[1])], out_links: Vec::new(), in_links: Vec::new(), astar: AStar::new(), ids: Vec::new(), stats };
+        let mut q = Query {
+            world,
+            goal,
+            limits,
+            ends: vec![(*start, Side::Start, exempt[0]), (*goal, Side::Goal, exempt[1])],
+            out_links: Vec::new(),
+            in_links: Vec::new(),
+            astar: AStar::new(),
+            ids: Vec::new(),
+            stats,
+        };
         // Departure and approach chains, joined to their ends (checked valid already).
         let mut sides: [Vec<Ref>; 2] = [vec![END], vec![END | 1]];
         for (end, side) in [(0usize, Side::Start), (1, Side::Goal)] {

@@ -60,12 +60,7 @@ pub struct Roadmap {
 
 impl std::fmt::Debug for Roadmap {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Roadmap")
-            .field("robot", &self.robot_name)
-            .field("key", &format_args!("{:016x}", self.key))
-            .field("nodes", &self.nodes.len())
-            .field("edges", &self.edges.len())
-            .finish()
+        f.debug_struct("Roadmap").field("robot", &self.robot_name).field("key", &format_args!("{:016x}", self.key)).field("nodes", &self.nodes.len()).field("edges", &self.edges.len()).finish()
     }
 }
 
@@ -152,14 +147,7 @@ impl Roadmap {
         let (space, tree, nodes) = (&self.space, &self.tree, &self.nodes);
         let near: Vec<Vec<u32>> = (first..nodes.len())
             .into_par_iter()
-            .map(|i| {
-                tree.nearest_n::<Chebyshev>(&space.coords(&nodes[i]), k + 1)
-                    .into_iter()
-                    .filter(|n| n.item as usize != i && n.distance <= max)
-                    .take(k)
-                    .map(|n| n.item as u32)
-                    .collect()
-            })
+            .map(|i| tree.nearest_n::<Chebyshev>(&space.coords(&nodes[i]), k + 1).into_iter().filter(|n| n.item as usize != i && n.distance <= max).take(k).map(|n| n.item as u32).collect())
             .collect();
         for (i, list) in (first..).zip(near) {
             for j in list {

@@ -540,10 +540,7 @@ mod tests {
                 .collect();
             opts.push(o);
         }
-        let mut vehicles = vec![
-            Vehicle { name: "A".into(), depot: Some(0), options: opts.clone() },
-            Vehicle { name: "B".into(), depot: Some(1), options: opts },
-        ];
+        let mut vehicles = vec![Vehicle { name: "A".into(), depot: Some(0), options: opts.clone() }, Vehicle { name: "B".into(), depot: Some(1), options: opts }];
         vehicles[0].options[0].clear(); // cluster 0: B only
         vehicles[1].options[1].clear(); // cluster 1: A only
         let service = (0..n).map(|i| 0.05 * (i % 3) as f64).collect();
