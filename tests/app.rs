@@ -324,11 +324,20 @@ fn a_full_run_with_paths_shows_the_roadmap_plays_back_and_exports() {
     h.state_mut().ui_state_mut().roadmap_cache = Some(cache.path().to_path_buf());
     h.state_mut().document_mut().edit("time limit", None, |c| c.settings.seconds = 2.0);
     h.run_steps(2);
+    // Coordination off, through the Settings combo box.
+    h.get_by_label("Settings").click();
+    h.run_steps(2);
+    h.get_by_label("coordination").click_accesskit();
+    h.run_steps(2);
+    h.get_by_label("off").click_accesskit();
+    h.run_steps(2);
+    assert_eq!(h.state_mut().ui_state_mut().coordination, takt::solve::coord::Coordination::Off);
     h.get_by_label("▶ Run").click();
     h.run_steps(1);
     step_until(&mut h, Duration::from_secs(180), |a| !a.is_solving());
     assert!(h.state().error().is_none(), "{:?}", h.state().error());
     let sol = h.state().solution().expect("a solution").clone();
+    assert!(sol.interlocks.is_empty() && sol.robots.iter().flat_map(|r| &r.path).all(|p| p.acquire.is_empty() && p.wait == 0.0), "off: no zones, no waits");
     // Every segment is clear of the obstacles; a robot may still reach into a neighbour
     // standing at home where planning could not avoid it, which no interlock zone can
     // resolve (then the solution says so and is not collision-free).

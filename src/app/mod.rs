@@ -97,6 +97,8 @@ pub struct UiState {
     pub plan_paths: bool,
     /// The step 1–2 solver.
     pub solver: SolverKind,
+    /// How robot–robot interference is handled after planning.
+    pub coordination: crate::solve::coord::Coordination,
     /// Search threads.
     pub threads: usize,
     /// The targets table's filter.
@@ -124,6 +126,7 @@ impl Default for UiState {
             roadmap_joints: (1, 2),
             plan_paths: true,
             solver: SolverKind::Takt,
+            coordination: crate::solve::coord::Coordination::default(),
             threads: cores.saturating_sub(1).max(1),
             target_filter: String::new(),
             roadmap_cache: Some(crate::solve::plan::default_cache_dir()),
@@ -808,7 +811,14 @@ impl TaktApp {
             self.modal = Some(Modal::Error { title: "Cannot run the optimiser".into(), lines });
             return;
         }
-        let req = RunRequest { cell: self.doc.cell().clone(), solver: self.st.solver, plan_paths: self.st.plan_paths, threads: self.st.threads, cache_dir: self.st.roadmap_cache.clone() };
+        let req = RunRequest {
+            cell: self.doc.cell().clone(),
+            solver: self.st.solver,
+            coordination: self.st.coordination,
+            plan_paths: self.st.plan_paths,
+            threads: self.st.threads,
+            cache_dir: self.st.roadmap_cache.clone(),
+        };
         let c2 = ctx.clone();
         // The live view needs no more than ~10 frames a second; the solver keeps the rest.
         self.start_worker(Worker::start(req, move || c2.request_repaint_after(LIVE_REPAINT)));

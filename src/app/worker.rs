@@ -41,6 +41,8 @@ pub struct RunRequest {
     pub cell: Cell,
     /// The step 1–2 solver.
     pub solver: SolverKind,
+    /// Robot–robot coordination after planning (`aware`, `post`, `off`).
+    pub coordination: crate::solve::coord::Coordination,
     /// Plan collision-free paths (step 3); otherwise straight segments, unchecked.
     pub plan_paths: bool,
     /// Search threads (0 = all cores).
@@ -50,10 +52,10 @@ pub struct RunRequest {
 }
 
 impl RunRequest {
-    /// A request for `cell` with the default solver, path planning on, all cores and
-    /// the user's roadmap cache.
+    /// A request for `cell` with the default solver and coordination, path planning on,
+    /// all cores and the user's roadmap cache.
     pub fn new(cell: Cell) -> Self {
-        RunRequest { cell, solver: SolverKind::Takt, plan_paths: true, threads: 0, cache_dir: Some(default_cache_dir()) }
+        RunRequest { cell, solver: SolverKind::Takt, coordination: crate::solve::coord::Coordination::default(), plan_paths: true, threads: 0, cache_dir: Some(default_cache_dir()) }
     }
 }
 
@@ -373,7 +375,7 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
         solution_with_paths(cell, problem, &outcome.result.plan, weights, info, &|r, a, b| outcome.via(r, a, b), true)
     };
     let done = with_relay(out, cell, &display, weights, Some(&planner), req.threads, |opts| {
-        crate::solve::entry::plan_and_coordinate(cell, &world, &mut problem, &planner, weights, &stop, opts, &popts, crate::solve::coord::Coordination::default(), &build)
+        crate::solve::entry::plan_and_coordinate(cell, &world, &mut problem, &planner, weights, &stop, opts, &popts, req.coordination, &build)
     })?;
     let mut warnings: Vec<String> = note.into_iter().collect();
     if let Some(dir) = &req.cache_dir {

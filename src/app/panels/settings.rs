@@ -69,6 +69,17 @@ pub fn show(ui: &mut Ui, doc: &mut Document, st: &mut UiState) {
         name(&combo.response, egui::Role::ComboBox, "solver");
         ui.end_row();
 
+        ui.label("Coordination");
+        let combo = egui::ComboBox::from_id_salt("coordination").selected_text(st.coordination.name()).show_ui(ui, |ui| {
+            use crate::solve::coord::Coordination;
+            ui.selectable_value(&mut st.coordination, Coordination::Aware, "aware")
+                .on_hover_text("plan, then change tours and assignments while the coordinated cycle (waits included) drops (default)");
+            ui.selectable_value(&mut st.coordination, Coordination::Post, "post").on_hover_text("plan every robot alone, then add interlock zones and waits");
+            ui.selectable_value(&mut st.coordination, Coordination::Off, "off").on_hover_text("the paper's setting: robots may interfere (not collision-free when they do)");
+        });
+        name(&combo.response, egui::Role::ComboBox, "coordination");
+        ui.end_row();
+
         ui.label("Time limit s");
         let field = NumField::new(0.1..=3600.0, 1).width(70.0);
         if let (_, Some(v)) = field.show(ui, "seconds", "time limit", s.seconds) {
