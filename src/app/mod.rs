@@ -1094,6 +1094,15 @@ impl TaktApp {
                 ui.checkbox(&mut self.player.looping, "loop");
             });
         });
+        // Who holds which interlock zone at the scrubbed time.
+        let held: Vec<String> = self
+            .displayed()
+            .and_then(|s| s.timeline.as_ref())
+            .map(|tl| tl.holding(self.player.time).into_iter().map(|(r, z)| format!("{} {}", self.doc.cell().robots.get(r).map_or("?", |x| x.name.as_str()), z.join(", "))).collect())
+            .unwrap_or_default();
+        if !held.is_empty() {
+            ui.label(RichText::new(format!("zones held: {}", held.join(" · "))).color(plots::HOLD_COLOR));
+        }
     }
 
     fn view(&mut self, ui: &mut Ui) {

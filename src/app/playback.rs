@@ -48,6 +48,20 @@ pub struct RobotTimeline {
     pub spans: Vec<Span>,
     /// Its home configuration.
     pub home: Joints,
+    /// The stretches it holds interlock zones, in time order (from the departure at
+    /// the point that acquires a zone to the arrival at the point that releases it).
+    pub holds: Vec<Hold>,
+}
+
+/// A stretch of the cycle in which a robot holds one interlock zone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hold {
+    /// The zone's name.
+    pub zone: String,
+    /// Acquired (the robot leaves the acquiring point), seconds.
+    pub start: f64,
+    /// Released (the robot arrives at the releasing point), seconds.
+    pub end: f64,
 }
 
 /// The cycle of a solution, ready to be played.
@@ -76,11 +90,15 @@ impl Timeline {
             let mut spans = Vec::new();
             let mut t = 0.0;
             let mut prev = path.path.first().map(|p| p.joints).unwrap_or(robot.home);
+            let (mut holds, mut open): (Vec<Hold>, Vec<(String, f64)>) = (Vec::new(), Vec::new());
             // A wait at the first point (home) comes before the first motion: the robot
             // holds at home until its zones are granted.
             if let Some(first) = path.path.first().filter(|p| p.wait > 0.0) {
                 spans.push(Span { start: 0.0, end: first.wait, activity: Activity::Wait, from: prev, to: prev, target: None });
                 t = first.wait;
+            }
+            if let Some(first) = path.path.first() {
+                open.extend(first.acquire.iter().map(|z| (z.clone(), t)));
             }
             for p in path.path.iter().skip(1) {
                 let target = match &p.kind {
@@ -90,6 +108,12 @@ impl Timeline {
                 let dt = p.time_from_prev.max(0.0);
                 spans.push(Span { start: t, end: t + dt, activity: Activity::Motion, from: prev, to: p.joints, target: target.clone() });
                 t += dt;
+                for z in &p.release {
+                    if let Some(k) = open.iter().position(|(o, _)| o == z) {
+                        let (zone, start) = open.swap_remove(k);
+                        holds.push(Hold { zone, start, end: t });
+                    }
+                }
                 if let Some(id) = target {
                     let process = cell.target_index(&id).map(|i| cell.targets[i].process_time)?;
                     if process > 0.0 {
@@ -101,10 +125,14 @@ impl Timeline {
                     spans.push(Span { start: t, end: t + p.wait, activity: Activity::Wait, from: p.joints, to: p.joints, target: None });
                     t += p.wait;
                 }
+                open.extend(p.acquire.iter().map(|z| (z.clone(), t)));
                 prev = p.joints;
             }
+            // A zone never released (not a valid solution) is held to the end.
+            holds.extend(open.into_iter().map(|(zone, start)| Hold { zone, start, end: t }));
+            holds.sort_by(|a, b| a.start.total_cmp(&b.start).then(a.zone.cmp(&b.zone)));
             cycle = cycle.max(t);
-            robots.push(RobotTimeline { robot: r, model, spans, home: prev });
+            robots.push(RobotTimeline { robot: r, model, spans, home: prev, holds });
         }
         for rt in &mut robots {
             let end = rt.spans.last().map_or(0.0, |s| s.end);
@@ -114,6 +142,18 @@ impl Timeline {
             }
         }
         Some(Timeline { robots, cycle })
+    }
+
+    /// The zones each robot holds at time `t`: `(robot index, zone names)` for the
+    /// robots that hold any.
+    pub fn holding(&self, t: f64) -> Vec<(usize, Vec<&str>)> {
+        self.robots
+            .iter()
+            .filter_map(|r| {
+                let z: Vec<&str> = r.holds.iter().filter(|h| h.start <= t && t < h.end).map(|h| h.zone.as_str()).collect();
+                (!z.is_empty()).then_some((r.robot, z))
+            })
+            .collect()
     }
 
     /// Every robot's joints at time `t` (clamped to the cycle).
@@ -255,6 +295,21 @@ mod tests {
         assert_eq!(r0.span_at(1.0).unwrap().activity, Activity::Wait);
         assert_eq!(r0.pose(2.9), cell.robots[0].home);
         assert_eq!(r0.span_at(3.5).unwrap().activity, Activity::Motion);
+    }
+
+    #[test]
+    fn a_zone_is_held_from_the_departure_after_the_wait_to_the_arrival_at_its_release() {
+        let cell = crate::cell::demo::load("p1").unwrap();
+        let mut sol = one_robot_solution(&cell);
+        sol.robots[0].path[0].wait = 3.0;
+        sol.robots[0].path[0].acquire = vec!["Z1".into()];
+        sol.robots[0].path[1].release = vec!["Z1".into()];
+        let tl = Timeline::new(&cell, &sol).unwrap();
+        let process = cell.targets[0].process_time;
+        assert_eq!(tl.robots[0].holds, vec![Hold { zone: "Z1".into(), start: 3.0, end: 4.0 }]);
+        assert!(tl.holding(2.9).is_empty(), "waiting holds nothing");
+        assert_eq!(tl.holding(3.5), vec![(0, vec!["Z1"])]);
+        assert!(tl.holding(4.0 + process + 0.01).is_empty(), "released on arrival");
     }
 
     #[test]

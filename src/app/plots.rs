@@ -9,6 +9,9 @@ use crate::solution::Solution;
 use egui::{Color32, Stroke, Ui};
 use egui_plot::{Bar, BarChart, Legend, Line, MarkerShape, Plot, PlotPoints, Points, VLine};
 
+/// The colour of zone holds in the Gantt chart.
+pub const HOLD_COLOR: Color32 = Color32::from_rgb(220, 180, 60);
+
 /// Objective, cycle time and total busy time against run time.
 pub fn convergence(ui: &mut Ui, samples: &[Sample], height: f32) {
     if samples.is_empty() {
@@ -75,6 +78,14 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
         charts.push(BarChart::new(format!("{name} process"), process).color(base.gamma_multiply(0.45)));
         charts.push(BarChart::new(format!("{name} idle"), idle).color(Color32::from_gray(90)));
         charts.push(BarChart::new(format!("{name} wait"), wait).color(Color32::from_rgb(150, 40, 40)));
+        // Zone holds: a thin band under the robot's row, one bar per held zone.
+        let holds: Vec<Bar> = rt
+            .holds
+            .iter()
+            .filter(|h| h.end > h.start)
+            .map(|h| Bar::new(row(rt.robot) - 0.4, h.end - h.start).base_offset(h.start).width(0.12).horizontal().name(format!("{name} holds {}", h.zone)).fill(HOLD_COLOR).stroke(Stroke::NONE))
+            .collect();
+        charts.push(BarChart::new(format!("{name} holds"), holds).color(HOLD_COLOR));
     }
     let names: Vec<String> = cell.robots.iter().map(|r| r.name.clone()).collect();
     let slowest = solution.robots.iter().enumerate().max_by(|a, b| a.1.busy_time.total_cmp(&b.1.busy_time)).map(|(i, _)| i);
@@ -90,7 +101,7 @@ pub fn gantt(ui: &mut Ui, cell: &Cell, timeline: &Timeline, solution: &Solution,
         .show_grid([true, false])
         .include_x(0.0)
         .include_x(timeline.cycle * 1.02)
-        .include_y(-0.6)
+        .include_y(-0.7)
         .include_y(n as f64 - 0.4)
         .x_axis_label("time in the cycle (s)")
         // One mark per robot row, all of the same weight (so every name is as legible).
