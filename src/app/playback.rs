@@ -156,6 +156,31 @@ impl Timeline {
             .collect()
     }
 
+    /// The first time (sampled every `step` seconds from 0 to the cycle's end) at which
+    /// each pair of robots comes closer than the world's safety margin on this
+    /// timeline: `(robot a, robot b, t)`, a < b, by time. For a plan whose robots
+    /// ignore each other (`--coordination off`) this says where they would meet if run
+    /// as planned; it samples, so it may miss a brush shorter than a step.
+    pub fn first_contacts(&self, world: &crate::collide::World, step: f64) -> Vec<(usize, usize, f64)> {
+        let n = self.robots.len();
+        let mut found: Vec<Option<f64>> = vec![None; n * n];
+        let steps = if step > 0.0 && step.is_finite() { (self.cycle / step).ceil().min(1e6) as usize } else { 0 };
+        for k in 0..=steps {
+            let t = (k as f64 * step).min(self.cycle);
+            let poses = self.poses(t);
+            for a in 0..n {
+                for b in a + 1..n {
+                    if found[a * n + b].is_none() && !world.robot_robot_valid(self.robots[a].robot, &poses[a], self.robots[b].robot, &poses[b]) {
+                        found[a * n + b] = Some(t);
+                    }
+                }
+            }
+        }
+        let mut out: Vec<(usize, usize, f64)> = (0..n * n).filter_map(|k| found[k].map(|t| (self.robots[k / n].robot, self.robots[k % n].robot, t))).collect();
+        out.sort_by(|x, y| x.2.total_cmp(&y.2));
+        out
+    }
+
     /// Every robot's joints at time `t` (clamped to the cycle).
     pub fn poses(&self, t: f64) -> Vec<Joints> {
         self.robots.iter().map(|r| r.pose(t)).collect()
@@ -310,6 +335,35 @@ mod tests {
         assert!(tl.holding(2.9).is_empty(), "waiting holds nothing");
         assert_eq!(tl.holding(3.5), vec![(0, vec!["Z1"])]);
         assert!(tl.holding(4.0 + process + 0.01).is_empty(), "released on arrival");
+    }
+
+    #[test]
+    fn two_robots_meeting_on_the_clock_are_found_at_the_first_contact() {
+        let cell = crate::solve::testing::facing_pair(4500.0);
+        // Both swing from home to the meeting pose (tools touch at the zero
+        // configuration) in 1 s and back; R2 starts 0.5 s late.
+        let home = cell.robots[0].home;
+        let path = |delay: f64| {
+            let mut p = vec![PathPoint::new(PointKind::Home, home, 0.0)];
+            if delay > 0.0 {
+                p[0].wait = delay;
+            }
+            p.push(PathPoint::new(PointKind::Via, [0.0; 6], 1.0));
+            p.push(PathPoint::new(PointKind::Home, home, 1.0));
+            p
+        };
+        let mut sol = one_robot_solution(&crate::cell::demo::load("p1").unwrap());
+        sol.robots = ["R1", "R2"].iter().zip([0.0, 0.5]).map(|(n, d)| RobotPath { name: n.to_string(), motion_time: 2.0, busy_time: 2.0 + d, targets: vec![], path: path(d) }).collect();
+        let tl = Timeline::new(&cell, &sol).unwrap();
+        let world = crate::collide::World::new(&cell).unwrap();
+        let meets = tl.first_contacts(&world, 0.01);
+        assert_eq!(meets.len(), 1, "{meets:?}");
+        let (a, b, t) = meets[0];
+        assert_eq!((a, b), (0, 1));
+        // The poses at t collide, 10 ms earlier they do not.
+        let (p, q) = (tl.poses(t), tl.poses(t - 0.01));
+        assert!(!world.robot_robot_valid(0, &p[0], 1, &p[1]) && world.robot_robot_valid(0, &q[0], 1, &q[1]), "t = {t}");
+        assert!(t > 0.5 && t < 2.5, "{t}");
     }
 
     #[test]

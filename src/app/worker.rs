@@ -310,6 +310,9 @@ fn in_background<R: Send>(job: impl FnOnce() -> R + Send) -> R {
     }
 }
 
+/// Sampling step of the nominal-timeline contact search of an `off` plan (seconds).
+const CONTACT_STEP: f64 = 0.01;
+
 /// The solve job: steps 1–2, or the full pipeline with roadmaps.
 fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
     let cell = &req.cell;
@@ -389,6 +392,16 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
     }
     if !done.coord.unresolved.is_empty() {
         warnings.push(format!("{} robot–robot conflict(s) with a neighbour at home: not collision-free", done.coord.unresolved.len()));
+    }
+    if req.coordination == crate::solve::coord::Coordination::Off && done.coord.conflicts > 0 {
+        // Where the robots of an uncoordinated plan would meet, run as planned.
+        let plain = crate::collide::World::new(cell).map_err(|e| e.to_string())?;
+        if let Some(tl) = super::playback::Timeline::new(cell, &done.solution) {
+            let meets: Vec<String> = tl.first_contacts(&plain, CONTACT_STEP).iter().map(|&(a, b, t)| format!("{}–{} at {t:.1} s", cell.robots[a].name, cell.robots[b].name)).collect();
+            if !meets.is_empty() {
+                warnings.push(format!("robots interfere: {} (coordination off; sampled every {:.0} ms)", meets.join(", "), CONTACT_STEP * 1000.0));
+            }
+        }
     }
     let solution = done.solution;
     let roadmaps = planner
