@@ -320,8 +320,11 @@ fn penalise_dead_ends(problem: &mut Problem, edges: &HashMap<EdgeKey, EdgeState>
     }
     // A target none of whose tried configurations could be reached, after several: the
     // robot's other configurations of it are likely dead ends too (blocked approach).
+    // Only where another robot may do the target: for its only robot, the untried
+    // configurations are the way out.
     for ((r, t), (dead, ok)) in per_target {
-        if ok == 0 && dead >= DEAD_CONFIGURATIONS {
+        let elsewhere = problem.instance.vehicles.iter().enumerate().any(|(o, v)| o != r && v.allows(t));
+        if ok == 0 && dead >= DEAD_CONFIGURATIONS && elsewhere {
             for n in problem.instance.vehicles[r].options[t].clone() {
                 if problem.instance.cost.penalty(r, n) < UNPLANNABLE_COST {
                     problem.instance.cost.penalise(r, n, UNPLANNABLE_COST);

@@ -97,10 +97,11 @@ pub struct SearchInput<'a, P: EdgePlanner> {
     pub build: &'a (dyn Fn(&Problem, &PipelineResult) -> Solution + Sync),
 }
 
-/// A candidate judged: lower is better; a plan with an unplanned segment or an
-/// unresolved conflict is never better than one without.
-fn score(solution: &Solution, report: &CoordReport, outcome: &PipelineResult) -> (bool, f64) {
-    (!(outcome.collision_free() && report.unresolved.is_empty()), solution.objective)
+/// A candidate judged, lexicographically, lower is better: a plan with an unplanned
+/// segment is never better than one without, then fewer unresolved conflicts, then the
+/// coordinated objective.
+fn score(solution: &Solution, report: &CoordReport, outcome: &PipelineResult) -> (bool, usize, f64) {
+    (!outcome.collision_free(), report.unresolved.len(), solution.objective)
 }
 
 /// Runs the search from `outcome` (the plan planned robot by robot) until `stop` or,
