@@ -355,6 +355,33 @@ mod tests {
     }
 
     #[test]
+    fn an_unplanned_segment_outweighs_conflicts_at_home_which_outweigh_the_objective() {
+        let (cell, problem) = shared();
+        let plan = Plan { routes: vec![Route::default(), Route::default()] };
+        let evaluation = crate::solve::eval::evaluate(&problem.instance, &plan, Weights { alpha: 1.0, beta: 1.0 });
+        let result = crate::solve::sequence::SolveResult { plan, evaluation, iterations: 0, seconds: 0.0 };
+        let outcome = |failed: bool| PipelineResult {
+            result: result.clone(),
+            edges: Default::default(),
+            rounds: 1,
+            failed: if failed { vec![(0, 0, 1)] } else { Vec::new() },
+            edges_checked: 0,
+            edges_planned: 0,
+        };
+        let sol = |objective: f64| {
+            let mut s = crate::solve::coord::tests::solution_of(&cell, &[vec![cell.robots[0].home], vec![cell.robots[1].home]]);
+            s.objective = objective;
+            s
+        };
+        let report = |unresolved: usize| CoordReport { unresolved: vec!["at home".into(); unresolved], ..CoordReport::default() };
+        // A cheaper plan with a failed edge never beats one that runs, even one with
+        // conflicts at home; fewer conflicts at home beat a lower objective.
+        assert!(score(&sol(10.0), &report(3), &outcome(false)) < score(&sol(1.0), &report(0), &outcome(true)));
+        assert!(score(&sol(10.0), &report(1), &outcome(false)) < score(&sol(1.0), &report(2), &outcome(false)));
+        assert!(score(&sol(1.0), &report(0), &outcome(false)) < score(&sol(2.0), &report(0), &outcome(false)));
+    }
+
+    #[test]
     fn tour_changes_keep_the_targets_and_their_configurations() {
         let route = Route { clusters: vec![4, 7, 9, 2], nodes: vec![40, 70, 90, 20] };
         let mut r = route.clone();
