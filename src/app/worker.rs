@@ -330,16 +330,17 @@ fn run(req: RunRequest, out: &Outbox) -> Result<Finished, String> {
     if !req.plan_paths {
         out.stage("building the problem (IK of every target)");
         let problem = Problem::build(cell).map_err(|e| e.to_string())?;
-        let display = Problem::build(cell).map_err(|e| e.to_string())?;
         out.stage("solving (steps 1–2)");
-        let result = with_relay(out, cell, &display, weights, None, req.threads, |opts| solve(req.solver, &problem.instance, weights, &stop, opts)).map_err(|e| e.to_string())?;
+        let result = with_relay(out, cell, &problem, weights, None, req.threads, |opts| solve(req.solver, &problem.instance, weights, &stop, opts)).map_err(|e| e.to_string())?;
         let solution = solution_from_plan(cell, &problem, &result.plan, weights, solver_info(req.solver, s.seed, &result));
         return Ok(Finished { solution, roadmaps: Vec::new(), warnings: vec!["segments not collision-checked (path planning off)".into()], seconds: out.elapsed() });
     }
 
     out.stage("building the collision world");
     let crate::solve::pipeline::Prepared { world, mut problem, note } = crate::solve::pipeline::prepare(cell)?;
-    let display = Problem::build_checked(cell, Some(&world)).map_err(|e| e.to_string())?;
+    // The relay turns reports into displayable bests while the pipeline changes
+    // `problem`'s costs: it reads a copy (the same nodes; IK is not run twice).
+    let display = problem.clone();
     let params = RoadmapParams { seed: s.seed, ..RoadmapParams::default() };
     let mut maps = Vec::with_capacity(cell.robots.len());
     let mut from_cache = 0;

@@ -30,6 +30,7 @@ impl Vehicle {
 }
 
 /// A problem instance: clusters to serve exactly once, vehicles, costs.
+#[derive(Clone)]
 pub struct Instance<C: NodeCost> {
     /// Name for reports.
     pub name: String,

@@ -206,13 +206,7 @@ fn run_from<P: EdgePlanner>(
     let seconds = popts.seconds;
     let (mut edges_checked, mut edges_planned) = counts;
     let mut repairs = 0;
-    let round_stop = |share: f64| {
-        let left = (seconds - started.elapsed().as_secs_f64()).max(0.0);
-        let mut s = Stop::after(left * share);
-        s.max_iterations = stop.max_iterations;
-        s.cancel = stop.cancel.clone();
-        s
-    };
+    let round_stop = |share: f64| stop.part(Some((seconds - started.elapsed().as_secs_f64()).max(0.0) * share));
     let mut result = solve(popts.solver, &problem.instance, weights, &round_stop(popts.first_share), opts)?;
     let mut rounds = 1;
     loop {
@@ -225,7 +219,7 @@ fn run_from<P: EdgePlanner>(
         calibrate_unplanned(problem, &edges);
         let failed = failed_edges(&result.plan, &edges);
         let out_of_time = stop.reached(0) || started.elapsed().as_secs_f64() >= seconds;
-        let cancelled = stop.cancel.as_ref().is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+        let cancelled = stop.cancelled();
         // Out of time with a failed edge in the plan: a few short repair rounds (over
         // the budget, bounded) rather than a plan that cannot run.
         let repairing = out_of_time && !failed.is_empty() && !cancelled && repairs < popts.repair_rounds;
@@ -238,14 +232,7 @@ fn run_from<P: EdgePlanner>(
         let share = if rounds >= popts.max_rounds { 1.0 } else { 0.5 };
         let resume = SolverOptions { initial: Some(result.plan.clone()), ..opts.clone() };
         repairs += usize::from(repairing);
-        let round = if repairing {
-            let mut s = Stop::after(REPAIR_SECONDS);
-            s.max_iterations = stop.max_iterations;
-            s.cancel = stop.cancel.clone();
-            s
-        } else {
-            round_stop(share)
-        };
+        let round = if repairing { stop.part(Some(REPAIR_SECONDS)) } else { round_stop(share) };
         let next = solve(popts.solver, &problem.instance, weights, &round, &resume)?;
         result = SolveResult { iterations: result.iterations + next.iterations, seconds: started.elapsed().as_secs_f64(), ..next };
         rounds += 1;

@@ -20,6 +20,7 @@ const NEIGHBOURS: usize = 30;
 
 /// Edge costs of a cell: motion time between configurations, per robot, with optional
 /// overrides (planned collision-free path times) for individual edges.
+#[derive(Clone)]
 pub struct RobotCosts {
     models: Vec<MotionModel>,
     /// `configs[r][node]`: the joint vector of each node of robot `r` (node 0 = home).
@@ -116,6 +117,7 @@ pub enum NodeKind {
 }
 
 /// A cell turned into a solver instance.
+#[derive(Clone)]
 pub struct Problem {
     /// The instance: clusters = the cell's targets (same indices), vehicles = its robots.
     pub instance: Instance<RobotCosts>,

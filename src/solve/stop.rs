@@ -76,10 +76,23 @@ impl Stop {
         if self.max_iterations.is_some_and(|m| iteration >= m) {
             return true;
         }
-        if self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+        if self.cancelled() {
             return true;
         }
         self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    /// True when the cancel flag is set.
+    #[inline]
+    pub fn cancelled(&self) -> bool {
+        self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed))
+    }
+
+    /// A stop for one part of this run: after `seconds` from now (`None`: no deadline),
+    /// with this stop's iteration limit and cancel flag.
+    pub fn part(&self, seconds: Option<f64>) -> Stop {
+        let deadline = seconds.and_then(|s| Stop::after(s).deadline);
+        Stop { deadline, max_iterations: self.max_iterations, cancel: self.cancel.clone() }
     }
 
     /// Fraction of the budget used, in [0, 1] (time or iterations, whichever is further).

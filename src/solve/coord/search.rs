@@ -47,7 +47,7 @@ const BATCH_MIN_SCORE: f64 = 0.1;
 
 /// Seconds left before `stop`'s deadline (infinite without one); `None` when cancelled.
 fn time_left(stop: &Stop) -> Option<f64> {
-    if stop.cancel.as_ref().is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+    if stop.cancelled() {
         return None;
     }
     Some(stop.deadline.map_or(f64::INFINITY, |d| d.saturating_duration_since(Instant::now()).as_secs_f64()))
@@ -117,7 +117,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     let (solution, report) = evaluate(problem, &outcome)?;
     let mut search = SearchReport { evaluations: 1, start_objective: solution.objective, start_cycle: solution.cycle_time, kept: Vec::new() };
     let mut best = Aware { solution, report, outcome, search: SearchReport::default() };
-    let out_of_budget = |n: usize| stop.cancel.as_ref().is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) || stop.deadline.map_or(n >= MAX_EVALUATIONS, |d| Instant::now() >= d);
+    let out_of_budget = |n: usize| stop.cancelled() || stop.deadline.map_or(n >= MAX_EVALUATIONS, |d| Instant::now() >= d);
     let ordered = stop.deadline.is_none();
     let mut tried: Vec<Vec<(usize, usize)>> = Vec::new();
     'search: loop {
@@ -177,9 +177,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
         let step = if left.is_finite() { (left / 3.0).clamp(MIN_STEP_SECONDS, MAX_STEP_SECONDS) } else { MAX_STEP_SECONDS };
         // Without a deadline (an iteration-limited run) the re-solve is limited by
         // iterations only, so that the run is reproducible.
-        let mut step_stop = if stop.deadline.is_some() { Stop::after(step) } else { Stop::default() };
-        step_stop.max_iterations = stop.max_iterations;
-        step_stop.cancel = stop.cancel.clone();
+        let step_stop = stop.part(stop.deadline.map(|_| step));
         // A candidate that cannot be planned is dropped, not repaired.
         let popts = PipelineOptions { seconds: step, repair_rounds: 0, ..input.popts.clone() };
         let cand = resume(problem, input.world, input.planner, input.weights, &step_stop, input.opts, &popts, best.outcome.clone(), initial).map_err(|e| e.to_string())?;
@@ -247,8 +245,9 @@ fn with_plan<P: EdgePlanner>(problem: &mut Problem, input: &SearchInput<'_, P>, 
         return None;
     }
     let evaluation = crate::solve::eval::evaluate(&problem.instance, &plan, input.weights);
-    let result = crate::solve::sequence::SolveResult { plan, evaluation, ..base.result.clone() };
-    Some(PipelineResult { result, failed: Vec::new(), ..base.clone() })
+    let result = crate::solve::sequence::SolveResult { plan, evaluation, iterations: base.result.iterations, seconds: base.result.seconds };
+    // Field by field: cloning `base` whole would copy its plan only to drop it.
+    Some(PipelineResult { result, edges: base.edges.clone(), rounds: base.rounds, failed: Vec::new(), edges_checked: base.edges_checked, edges_planned: base.edges_planned })
 }
 
 /// The robot serving target `t` in `plan`.
