@@ -370,6 +370,7 @@ impl Viewport {
             hover: st.hover,
             stale: input.stale,
             layers: st.layers,
+            progress: None,
         }));
         self.rebuilds += 1;
         self.scene = Some((key, scene.clone()));

@@ -15,6 +15,7 @@ mod fit_cmd;
 mod gui_cmd;
 mod kinematics;
 mod parse;
+mod record_cmd;
 mod render_cmd;
 mod solve_cmd;
 
@@ -226,6 +227,39 @@ pub enum Command {
         /// Print the adapter and timings (start-up, scene, frame, encode) as JSON.
         #[arg(long)]
         json: bool,
+        /// Draw the cycle stopped at this time, seconds (needs --solution): the frame
+        /// `takt record` shows then, caption included.
+        #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+        at: Option<f64>,
+    },
+    /// Films a solution's cycle headless: MP4 (H.264) or GIF, with a caption of the clock
+    /// and each robot's state.
+    Record {
+        /// The cell file (*.cell.json).
+        cell: PathBuf,
+        /// The solution to film.
+        solution: PathBuf,
+        /// The video to write: *.mp4 or *.gif.
+        #[arg(long)]
+        out: PathBuf,
+        /// Frame size in pixels, WIDTHxHEIGHT (even numbers for MP4).
+        #[arg(long, default_value = "1280x720", allow_hyphen_values = true)]
+        size: String,
+        /// Frames per second of the video (1–120; at most 50 for GIF).
+        #[arg(long, default_value_t = 30, allow_hyphen_values = true)]
+        fps: u32,
+        /// Cycle seconds per video second (2 plays the cycle twice as fast).
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+        speed: f64,
+        /// Camera: iso, top, front, side, or orbit (one turn over the film).
+        #[arg(long, default_value = "iso")]
+        view: String,
+        /// Times the cycle is shown.
+        #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
+        loops: u32,
+        /// Print frames, duration, size and frames rendered per second as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Writes one robot program per robot of a solution (FANUC LS, KUKA KRL, ABB RAPID, CSV).
     Export(export_cmd::ExportArgs),
@@ -343,8 +377,11 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         }
         Command::Check { cell, solution, json } => check_cmd::check(&cell, &solution, json),
         Command::Demo { name, list, out } => demo::demo(name.as_deref(), list, out.as_deref()),
-        Command::Render { cell, solution, prm, out, size, view, json } => {
-            render_cmd::render(&render_cmd::RenderArgs { cell: &cell, solution: solution.as_deref(), prm: prm.as_deref(), out: &out, size: &size, view: &view, json })
+        Command::Render { cell, solution, prm, out, size, view, json, at } => {
+            render_cmd::render(&render_cmd::RenderArgs { cell: &cell, solution: solution.as_deref(), prm: prm.as_deref(), out: &out, size: &size, view: &view, json, at })
+        }
+        Command::Record { cell, solution, out, size, fps, speed, view, loops, json } => {
+            record_cmd::run(&record_cmd::RecordArgs { cell: &cell, solution: &solution, out: &out, size: &size, fps, speed, view: &view, loops, json })
         }
         Command::Export(args) => export_cmd::run(&args),
         Command::Gui(args) => gui_cmd::run(args),

@@ -34,6 +34,36 @@ pub struct RenderArgs<'a> {
     pub view: &'a str,
     /// Print timings as JSON.
     pub json: bool,
+    /// Draw the film frame at this cycle time (seconds) instead of the still.
+    pub at: Option<f64>,
+}
+
+/// The solution at `path`, refused unless it belongs to `cell` (read from `cell_path`).
+pub(super) fn load_solution_of(cell: &Cell, cell_path: &Path, path: &Path) -> Result<Solution, CliError> {
+    let sol = Solution::load(path).map_err(|e| CliError::bad_input(e.to_string()))?;
+    match sol.mismatch(cell) {
+        Some(why) => Err(CliError::bad_input(format!("{}: does not belong to cell {}: {why}", path.display(), cell_path.display()))),
+        None => Ok(sol),
+    }
+}
+
+/// `--at T`: the frame `takt record` shows at cycle time `T` (same poses, tool paths so
+/// far, welded targets and caption), with the film's renderer settings.
+fn film_still(args: &RenderArgs<'_>, cell: &Cell, solution: &Solution, t: f64, size: [u32; 2]) -> Result<(), CliError> {
+    use crate::record::{Film, FilmOptions, View};
+    if !t.is_finite() || t < 0.0 {
+        return Err(CliError::bad_input(format!("--at {t}: expected a time in seconds from 0")));
+    }
+    let view: View = args.view.parse().map_err(|e: String| CliError::bad_input(format!("--view: {e}")))?;
+    let film = Film::new(cell, solution, FilmOptions { size, view, ..FilmOptions::default() }).map_err(|e| CliError::bad_input(format!("{}: {e}", args.cell.display())))?;
+    if t > film.timeline().cycle {
+        return Err(CliError::bad_input(format!("--at {t}: after the cycle's end ({:.3} s)", film.timeline().cycle)));
+    }
+    let mut gpu = Headless::with_samples(crate::record::FILM_SAMPLES).map_err(render_error)?;
+    let img = film.frame_at(&mut gpu, t, &film.still_camera()).map_err(render_error)?;
+    save_png(&img, args.out).map_err(render_error)?;
+    eprintln!("{}: the cycle at {t:.3} s of {:.3} s, {}x{}", args.out.display(), film.timeline().cycle, size[0], size[1]);
+    Ok(())
 }
 
 fn render_error(e: RenderError) -> CliError {
@@ -50,15 +80,13 @@ pub fn render(args: &RenderArgs<'_>) -> Result<(), CliError> {
     // Unreachable targets are drawn too (grey): a snapshot shows what is wrong.
     let cell = Cell::load(args.cell).map_err(cell_error)?;
     let solution = match args.solution {
-        Some(p) => {
-            let sol = Solution::load(p).map_err(|e| CliError::bad_input(e.to_string()))?;
-            if let Some(why) = sol.mismatch(&cell) {
-                return Err(CliError::bad_input(format!("{}: does not belong to cell {}: {why}", p.display(), args.cell.display())));
-            }
-            Some(sol)
-        }
+        Some(p) => Some(load_solution_of(&cell, args.cell, p)?),
         None => None,
     };
+    if let Some(t) = args.at {
+        let Some(sol) = &solution else { return Err(CliError::bad_input("--at: needs --solution (the cycle to stop at a time of)")) };
+        return film_still(args, &cell, sol, t, size);
+    }
     let roadmap = match args.prm {
         Some(name) => Some(roadmap_view(&cell, name, solution.as_ref())?),
         None => None,

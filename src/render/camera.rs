@@ -153,11 +153,7 @@ impl OrbitCamera {
 
     /// Centres on `bounds` and backs off until it fits a viewport of this aspect ratio.
     pub fn fit_aspect(&mut self, bounds: &Bounds, aspect: f32) {
-        let half_y = self.fov_y * 0.5;
-        let half_x = (half_y.tan() * aspect.max(1e-3)).atan();
-        let half = half_y.min(half_x);
-        self.target = bounds.center();
-        self.distance = bounds.radius() / half.sin();
+        self.fit_sphere(bounds, aspect);
         if bounds.is_empty() {
             return;
         }
@@ -180,6 +176,16 @@ impl OrbitCamera {
             }
             self.distance *= (extent / 0.92).clamp(0.5, 1.5);
         }
+    }
+
+    /// Centres on `bounds` and backs off until the sphere around them fits a viewport of
+    /// this aspect ratio: looser than [`OrbitCamera::fit_aspect`], but it stays fitted
+    /// from every direction (a camera that orbits while a film plays).
+    pub fn fit_sphere(&mut self, bounds: &Bounds, aspect: f32) {
+        let half_y = self.fov_y * 0.5;
+        let half_x = (half_y.tan() * aspect.max(1e-3)).atan();
+        self.target = bounds.center();
+        self.distance = bounds.radius() / half_y.min(half_x).sin();
     }
 
     /// Turns the camera by a mouse drag of (dx, dy) pixels.

@@ -59,13 +59,22 @@ pub struct Headless {
     renderer: Renderer,
     /// The adapter can view a texture in a second format (not on GL).
     view_formats: bool,
+    /// The last frame's target and readback buffer, reused while the size stays (a film
+    /// renders hundreds of frames of one size).
+    frame: Option<([u32; 2], RenderTarget, wgpu::Buffer)>,
 }
 
 impl Headless {
     /// Opens the first adapter wgpu offers (honouring `WGPU_BACKEND` and friends),
     /// falling back to a software adapter, with 4× MSAA when the adapter supports it.
     pub fn new() -> Result<Headless, RenderError> {
-        Self::with_instance(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+        Self::with_instance(wgpu::InstanceDescriptor::new_without_display_handle_from_env(), 4)
+    }
+
+    /// As [`Headless::new`] with at most `samples` MSAA samples (1 = none: a CPU
+    /// renderer draws a frame about 2.5× faster, what a film of hundreds of frames needs).
+    pub fn with_samples(samples: u32) -> Result<Headless, RenderError> {
+        Self::with_instance(wgpu::InstanceDescriptor::new_without_display_handle_from_env(), samples)
     }
 
     /// As [`Headless::new`], on the given backends only (e.g. `wgpu::Backends::GL`, to
@@ -73,10 +82,10 @@ impl Headless {
     pub fn with_backends(backends: wgpu::Backends) -> Result<Headless, RenderError> {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         desc.backends = backends;
-        Self::with_instance(desc)
+        Self::with_instance(desc, 4)
     }
 
-    fn with_instance(desc: wgpu::InstanceDescriptor) -> Result<Headless, RenderError> {
+    fn with_instance(desc: wgpu::InstanceDescriptor, max_samples: u32) -> Result<Headless, RenderError> {
         let instance = wgpu::Instance::new(desc);
         let request = |fallback: bool| {
             pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
@@ -90,7 +99,7 @@ impl Headless {
         let info = adapter.get_info();
         let fmt_flags = adapter.get_texture_format_features(COLOR_FORMAT).flags;
         let depth_flags = adapter.get_texture_format_features(DEPTH_FORMAT).flags;
-        let samples = if fmt_flags.sample_count_supported(4) && depth_flags.sample_count_supported(4) { 4 } else { 1 };
+        let samples = if max_samples >= 4 && fmt_flags.sample_count_supported(4) && depth_flags.sample_count_supported(4) { 4 } else { 1 };
         let limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits());
         let max_size = limits.max_texture_dimension_2d;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
@@ -104,7 +113,7 @@ impl Headless {
         .map_err(|e| RenderError::Device { adapter: info.name.clone(), reason: e.to_string() })?;
         let renderer = Renderer::new(&device, COLOR_FORMAT, samples);
         let view_formats = super::gpu::supports_view_formats(&adapter);
-        Ok(Headless { device, queue, adapter: info, max_size, renderer, view_formats })
+        Ok(Headless { device, queue, adapter: info, max_size, renderer, view_formats, frame: None })
     }
 
     /// MSAA samples used.
@@ -118,22 +127,29 @@ impl Headless {
         if width > self.max_size || height > self.max_size {
             return Err(RenderError::TooLarge { width, height, max: self.max_size });
         }
-        let target = RenderTarget::new(&self.device, COLOR_FORMAT, self.renderer.samples(), size, self.view_formats);
-        self.renderer.prepare(&self.device, &self.queue, scene, camera, size);
         // Rows of a texture-to-buffer copy are padded to 256 bytes.
         let row = width as u64 * 4;
         let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as u64) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as u64;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("takt readback"),
-            size: padded * height as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        let (target, readback) = match &mut self.frame {
+            Some((s, t, b)) if *s == size => (&*t, &*b),
+            slot => {
+                let target = RenderTarget::new(&self.device, COLOR_FORMAT, self.renderer.samples(), size, self.view_formats);
+                let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("takt readback"),
+                    size: padded * height as u64,
+                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                    mapped_at_creation: false,
+                });
+                let (_, t, b) = slot.insert((size, target, readback));
+                (&*t, &*b)
+            }
+        };
+        self.renderer.prepare(&self.device, &self.queue, scene, camera, size);
         let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("takt headless") });
-        self.renderer.render(&mut encoder, &target);
+        self.renderer.render(&mut encoder, target);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo { texture: &target.texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
-            wgpu::TexelCopyBufferInfo { buffer: &readback, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded as u32), rows_per_image: Some(height) } },
+            wgpu::TexelCopyBufferInfo { buffer: readback, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded as u32), rows_per_image: Some(height) } },
             wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         );
         self.queue.submit([encoder.finish()]);

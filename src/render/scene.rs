@@ -191,12 +191,25 @@ pub struct SceneInput<'a> {
     pub stale: bool,
     /// Layers to draw.
     pub layers: Layers,
+    /// The cycle played so far (a film frame): tool paths drawn up to the robots' poses,
+    /// finished targets in their robot's colour, the others pale.
+    pub progress: Option<&'a Progress>,
+}
+
+/// How far a played cycle has come, for [`SceneInput::progress`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Progress {
+    /// Per robot of the cell, the joint path travelled so far (path points passed, then
+    /// the current pose).
+    pub travelled: Vec<Vec<Joints>>,
+    /// Per target of the cell, whether it is finished.
+    pub welded: Vec<bool>,
 }
 
 impl<'a> SceneInput<'a> {
     /// The cell alone, robots at home, every layer on.
     pub fn new(cell: &'a Cell) -> SceneInput<'a> {
-        SceneInput { cell, solution: None, poses: None, roadmap: None, selection: None, hover: None, stale: false, layers: Layers::default() }
+        SceneInput { cell, solution: None, poses: None, roadmap: None, selection: None, hover: None, stale: false, layers: Layers::default(), progress: None }
     }
 }
 
@@ -327,7 +340,10 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
     }
     if input.layers.targets {
         for (i, t) in cell.targets.iter().enumerate() {
-            let color = assigned.get(&t.id).map(|&r| palette::robot_color(r)).unwrap_or(palette::UNASSIGNED);
+            let mut color = assigned.get(&t.id).map(|&r| palette::robot_color(r)).unwrap_or(palette::UNASSIGNED);
+            if input.progress.is_some_and(|p| !p.welded.get(i).copied().unwrap_or(false)) {
+                color = palette::shade(color, 1.6);
+            }
             let sel = input.selection == Some(Selection::Target(i));
             let hover = input.hover == Some(Selection::Target(i));
             add_target(&mut scene, &t.pose, color, sel, hover);
@@ -543,7 +559,15 @@ fn add_solution(scene: &mut Scene, cell: &Cell, sol: &Solution, input: &SceneInp
         if input.layers.tours {
             let joints: Vec<Joints> = rp.path.iter().map(|p| p.joints).collect();
             let pts: Vec<Vec3> = sample_joint_path(&joints).iter().map(tcp).collect();
-            scene.add_polyline(&pts, if input.stale { 1.5 } else { 2.5 }, rgba(color, 1.0));
+            match input.progress.and_then(|p| p.travelled.get(r)) {
+                // A film frame: the whole tour faint, the stretch travelled bold.
+                Some(done) => {
+                    scene.add_polyline(&pts, 1.2, rgba(palette::shade(color, 1.6), 1.0));
+                    let done: Vec<Vec3> = sample_joint_path(done).iter().map(tcp).collect();
+                    scene.add_polyline(&done, 3.0, rgba(color, 1.0));
+                }
+                None => scene.add_polyline(&pts, if input.stale { 1.5 } else { 2.5 }, rgba(color, 1.0)),
+            }
         }
         if input.layers.vias {
             for p in rp.path.iter().filter(|p| p.kind == PointKind::Via) {

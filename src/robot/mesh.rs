@@ -62,6 +62,83 @@ impl TriMesh {
     }
 }
 
+impl TriMesh {
+    /// A lighter copy for drawing: vertices snapped to a grid of `cell` metres (each
+    /// occupied grid cell becomes one position, the mean of its vertices), triangles that
+    /// collapse dropped, duplicates removed. Corners are kept apart by the direction of
+    /// the faces around them (six axis buckets), so creases stay sharp when the renderer
+    /// averages normals over shared vertices; positions depend on the grid cell only, so
+    /// no cracks open between buckets. The error is at most one cell diagonal; what is
+    /// smaller than a cell (bolt heads, fillets) goes. A `cell` that is not a positive
+    /// finite number returns the mesh unchanged.
+    pub fn clustered(&self, cell: f32) -> TriMesh {
+        if !(cell.is_finite() && cell > 0.0) || self.triangles.is_empty() {
+            return self.clone();
+        }
+        use std::collections::HashMap;
+        let key = |v: &[f32; 3]| v.map(|x| (x / cell).floor() as i64);
+        // Face direction per vertex: the sum of its triangles' (area-weighted) normals.
+        let mut normals = vec![[0.0f32; 3]; self.vertices.len()];
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+            let (u, w) = ([b[0] - a[0], b[1] - a[1], b[2] - a[2]], [c[0] - a[0], c[1] - a[1], c[2] - a[2]]);
+            let n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+            for &i in t {
+                let m = &mut normals[i as usize];
+                (0..3).for_each(|k| m[k] += n[k]);
+            }
+        }
+        let bucket = |n: &[f32; 3]| {
+            let k = (0..3).max_by(|&a, &b| n[a].abs().total_cmp(&n[b].abs())).unwrap_or(2);
+            (k * 2 + usize::from(n[k] < 0.0)) as u8
+        };
+        // Grid cell → (position sum, count, index of its position); (cell, bucket) → vertex.
+        let mut cells: HashMap<[i64; 3], ([f64; 3], u32, usize)> = HashMap::new();
+        let mut positions: Vec<[f64; 3]> = Vec::new();
+        for v in &self.vertices {
+            let next = positions.len();
+            let e = cells.entry(key(v)).or_insert(([0.0; 3], 0, next));
+            if e.2 == next {
+                positions.push([0.0; 3]);
+            }
+            (0..3).for_each(|k| e.0[k] += v[k] as f64);
+            e.1 += 1;
+        }
+        for (sum, n, at) in cells.values() {
+            positions[*at] = sum.map(|x| x / *n as f64);
+        }
+        let mut out = TriMesh::default();
+        let mut vertex_of: HashMap<(usize, u8), u32> = HashMap::new();
+        let mut remap = |i: u32, out: &mut TriMesh| -> (usize, u32) {
+            let v = &self.vertices[i as usize];
+            let at = cells[&key(v)].2;
+            let id = *vertex_of.entry((at, bucket(&normals[i as usize]))).or_insert_with(|| {
+                out.vertices.push(positions[at].map(|x| x as f32));
+                (out.vertices.len() - 1) as u32
+            });
+            (at, id)
+        };
+        let mut seen = std::collections::HashSet::new();
+        for t in &self.triangles {
+            let [(a, ia), (b, ib), (c, ic)] = t.map(|i| remap(i, &mut out));
+            if a == b || b == c || a == c {
+                continue;
+            }
+            // The same three grid cells once (in either winding order's rotation).
+            let mut cells3 = [a, b, c];
+            let first = (0..3).min_by_key(|&k| cells3[k]).unwrap_or(0);
+            cells3.rotate_left(first);
+            if seen.insert(cells3) {
+                out.triangles.push([ia, ib, ic]);
+            }
+        }
+        if out.triangles.is_empty() {
+            return self.clone();
+        }
+        out
+    }
+}
+
 /// Refuses formats mesh-loader does not read, by extension.
 fn check_extension(path: &Path) -> Result<(), RobotError> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
