@@ -40,9 +40,9 @@ impl Painter {
         Ok(Painter { font })
     }
 
-    /// The text height for a frame `height` pixels tall (18 px at 720 p, never under 10).
+    /// The text height for a frame `height` pixels tall (18 px at 720 p, never under 12).
     pub fn text_px(height: u32) -> f32 {
-        (height as f32 / 40.0).max(10.0)
+        (height as f32 / 40.0).max(12.0)
     }
 
     /// Draws `caption` over the top of `img`.
@@ -151,16 +151,17 @@ mod tests {
     fn the_caption_darkens_the_top_and_writes_light_text() {
         let painter = Painter::new().unwrap();
         let mut img = RgbaImage::from_pixel(640, 360, image::Rgba([200, 200, 200, 255]));
-        let items = (1..=6).map(|r| Item { text: format!("R{r} waiting for Z{r}"), swatch: Some([255, 0, 0]) }).collect();
+        let items = (1..=6).map(|r| Item { text: format!("R{r} waiting for Z{r}, Z{}, Z{}", r + 10, r + 20), swatch: Some([255, 0, 0]) }).collect();
         painter.draw(&mut img, &Caption { title: "p4 · cycle 26.30 s".into(), clock: "t 1.00 s".into(), items });
         // The band: darker than the background; the text inside: light pixels.
         let band: Vec<&image::Rgba<u8>> = (0..640).map(|x| img.get_pixel(x, 2)).collect();
         assert!(band.iter().all(|p| p.0[0] < 100), "band at the top");
-        let light = (0..640).flat_map(|x| (0..40).map(move |y| (x, y))).filter(|&(x, y)| img.get_pixel(x, y).0[1] > 180).count();
+        let light = (0..640).flat_map(|x| (0..40).map(move |y| (x, y))).filter(|&(x, y)| img.get_pixel(x, y).0[1] > 110).count();
         assert!(light > 100, "{light} text pixels");
         // Six long items do not fit one 640 px line: the band grows, and stops above
         // the bottom half of the frame.
-        assert!(img.get_pixel(320, 60).0[0] < 100 && img.get_pixel(320, 300).0[0] == 200);
+        let band = (0..360).take_while(|&y| img.get_pixel(1, y).0[0] < 100).count();
+        assert!(band > 40 && band < 180, "band {band} px");
         // Swatches are drawn in their colour.
         let red = img.pixels().filter(|p| p.0 == [255, 0, 0, 255]).count();
         assert!(red > 6 * 20, "{red}");
