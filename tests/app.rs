@@ -376,6 +376,27 @@ fn a_full_run_with_paths_shows_the_roadmap_plays_back_and_exports() {
     let programs = files.iter().filter(|f| *f != "interlocks.csv").count();
     assert_eq!(programs, 3, "one program per robot: {files:?}");
     assert_eq!(files.iter().any(|f| f == "interlocks.csv"), !sol.interlocks.is_empty(), "{files:?}");
+
+    // Presentation mode: F11 hides the panels and shows the film's caption; Esc returns.
+    h.key_press(egui::Key::F11);
+    h.run_steps(3);
+    assert!(h.state().is_presenting());
+    assert!(h.query_by_label("📤 Export programs").is_none(), "panels hidden");
+    assert!(h.query_by_label_contains("R1 ").is_some() && h.query_by_label_contains("t = ").is_some(), "caption with the robots' states and the clock");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(!h.state().is_presenting());
+    assert!(h.query_by_label("📤 Export programs").is_some());
+
+    // Export video: a GIF through the dialog, made in the background, that decodes.
+    let gif = out.path().join("cycle.gif");
+    h.get_by_label("🎬 Export video…").click();
+    h.run();
+    choose_in_dialog(&mut h, "File:", &gif, "Export");
+    step_until(&mut h, Duration::from_secs(180), |a| !a.is_exporting_video());
+    assert!(h.query_all_by_label_contains("exported the video").next().is_some(), "{:?}", h.state().error());
+    let frames = gif::DecodeOptions::new().read_info(std::fs::File::open(&gif).unwrap()).unwrap().into_iter().count();
+    assert!(frames > 10, "{frames} frames");
 }
 
 #[test]

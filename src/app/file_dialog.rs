@@ -22,6 +22,8 @@ pub enum Purpose {
     SaveSolution,
     /// Choose a folder for robot programs.
     ExportFolder,
+    /// Save a film of the cycle (.mp4 or .gif).
+    SaveVideo,
 }
 
 impl Purpose {
@@ -32,6 +34,7 @@ impl Purpose {
             Purpose::ImportCsv => "Import targets from CSV",
             Purpose::SaveSolution => "Save solution",
             Purpose::ExportFolder => "Export robot programs to folder",
+            Purpose::SaveVideo => "Export video of the cycle (.mp4 or .gif)",
         }
     }
 
@@ -40,6 +43,7 @@ impl Purpose {
             Purpose::OpenCell => "Open",
             Purpose::ImportCsv => "Import",
             Purpose::SaveCellAs | Purpose::SaveSolution => "Save",
+            Purpose::SaveVideo => "Export",
             Purpose::ExportFolder => "Export here",
         }
     }
@@ -51,11 +55,12 @@ impl Purpose {
             Purpose::ImportCsv => &[".csv", ".txt"],
             Purpose::SaveSolution => &[".solution.json", ".json"],
             Purpose::ExportFolder => &[],
+            Purpose::SaveVideo => &[".mp4", ".gif"],
         }
     }
 
     fn saving(self) -> bool {
-        matches!(self, Purpose::SaveCellAs | Purpose::SaveSolution)
+        matches!(self, Purpose::SaveCellAs | Purpose::SaveSolution | Purpose::SaveVideo)
     }
 
     fn folder_only(self) -> bool {
@@ -277,8 +282,9 @@ impl FileDialog {
 /// A save path with the purpose's ending added when the name has none.
 fn with_ending(p: PathBuf, purpose: Purpose) -> PathBuf {
     let name = p.file_name().map(|n| n.to_string_lossy().to_lowercase()).unwrap_or_default();
-    match purpose.endings().first() {
-        Some(end) if !name.ends_with(".json") => {
+    let endings = purpose.endings();
+    match endings.first() {
+        Some(end) if !endings.iter().any(|e| name.ends_with(e)) && !name.ends_with(".json") => {
             let mut s = p.into_os_string();
             s.push(end);
             PathBuf::from(s)

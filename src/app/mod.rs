@@ -22,7 +22,9 @@ pub mod panels;
 pub mod pick;
 pub mod playback;
 pub mod plots;
+pub mod present;
 pub mod style;
+pub mod video_export;
 pub mod viewport;
 pub mod worker;
 
@@ -171,6 +173,10 @@ pub enum Command {
     SaveSolution,
     /// Export robot programs of the shown solution.
     Export(Format),
+    /// Film the shown solution (asks for the file).
+    ExportVideo,
+    /// Enter presentation mode (full screen, the cycle looping).
+    Present,
     /// Undo.
     Undo,
     /// Redo.
@@ -276,6 +282,10 @@ pub struct TaktApp {
     render_state: Option<egui_wgpu::RenderState>,
     /// The format of the export whose folder dialog is open.
     export_format: Option<Format>,
+    /// Presentation mode, while on.
+    present: Option<present::Presentation>,
+    /// The video being exported.
+    video: Option<video_export::VideoExport>,
 }
 
 impl TaktApp {
@@ -321,6 +331,8 @@ impl TaktApp {
             lean_frames: 0,
             render_state: render_state.cloned(),
             export_format: None,
+            present: None,
+            video: None,
         };
         if let Some(p) = app.doc.path().map(Path::to_path_buf) {
             app.recent.add(&p);
@@ -427,6 +439,7 @@ impl TaktApp {
     /// window title. eframe calls it before every `ui`, and while the window is hidden.
     pub fn logic(&mut self, ctx: &egui::Context) {
         self.poll_worker();
+        self.poll_video(ctx);
         self.refresh_checks();
         self.run_commands(ctx);
         self.close_request(ctx);
@@ -451,14 +464,12 @@ impl TaktApp {
             let cpu = self.viewport.cpu_renderer;
             ctx.all_styles_mut(|s| style::for_renderer(s, cpu));
         }
-        self.shortcuts(&ctx);
-        let frame = self.panel_frame(ui.style());
-        egui::Panel::top("menu").frame(frame).show(ui, |ui| self.top_bar(ui));
-        egui::Panel::bottom("status").frame(frame).show(ui, |ui| self.status_bar(ui));
-        egui::Panel::left("editor").frame(frame).resizable(true).default_size(580.0).size_range(320.0..=900.0).show(ui, |ui| self.editor(ui));
-        egui::Panel::right("results").frame(frame).resizable(true).default_size(340.0).size_range(240.0..=700.0).show(ui, |ui| self.results(ui));
-        egui::Panel::bottom("timeline").frame(frame).resizable(true).default_size(260.0).size_range(120.0..=700.0).show(ui, |ui| self.bottom(ui));
-        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view(ui));
+        if self.present.is_some() {
+            self.presentation(ui);
+        } else {
+            self.shortcuts(&ctx);
+            self.panels(ui);
+        }
         self.dialogs(&ctx);
         self.run_commands(&ctx);
         self.screenshot(&ctx);
@@ -473,6 +484,88 @@ impl TaktApp {
         }
         let renders = self.render_state.as_ref().map_or(0, viewport::ViewportGpu::renders);
         self.stats.frame(t0.elapsed(), self.run.is_some(), renders, self.opts.frame_stats);
+    }
+
+    /// The editing layout: menu, editor, results, timeline and status around the view.
+    fn panels(&mut self, ui: &mut Ui) {
+        let frame = self.panel_frame(ui.style());
+        egui::Panel::top("menu").frame(frame).show(ui, |ui| self.top_bar(ui));
+        egui::Panel::bottom("status").frame(frame).show(ui, |ui| self.status_bar(ui));
+        egui::Panel::left("editor").frame(frame).resizable(true).default_size(580.0).size_range(320.0..=900.0).show(ui, |ui| self.editor(ui));
+        egui::Panel::right("results").frame(frame).resizable(true).default_size(340.0).size_range(240.0..=700.0).show(ui, |ui| self.results(ui));
+        egui::Panel::bottom("timeline").frame(frame).resizable(true).default_size(260.0).size_range(120.0..=700.0).show(ui, |ui| self.bottom(ui));
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view(ui));
+    }
+
+    /// Presentation mode: the view alone, full screen, the cycle looping under the
+    /// caption.
+    fn presentation(&mut self, ui: &mut Ui) {
+        let ctx = ui.ctx().clone();
+        match present::keys(&ctx) {
+            present::PresentKey::Leave => self.leave_presentation(&ctx),
+            present::PresentKey::ToggleOrbit => {
+                if let Some(p) = &mut self.present {
+                    p.orbit = !p.orbit;
+                }
+            }
+            present::PresentKey::None => {}
+        }
+        let cycle = self.displayed().and_then(|s| s.timeline.as_ref()).map_or(0.0, |t| t.cycle);
+        if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Space)) {
+            self.player.toggle(cycle);
+        }
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            self.view(ui);
+            let caption = self.displayed().and_then(|s| s.timeline.as_ref()).map(|tl| crate::record::caption_at(self.doc.cell(), tl, self.player.time, self.player.speed));
+            if let Some(c) = caption {
+                present::overlay(ui, &c);
+            }
+        });
+    }
+
+    /// Enters presentation mode when there is a cycle to show.
+    fn enter_presentation(&mut self, ctx: &egui::Context) {
+        if self.displayed().and_then(|s| s.timeline.as_ref()).is_none() {
+            self.status = "nothing to present: run the optimiser first".into();
+            return;
+        }
+        self.present = Some(present::Presentation { orbit: false, was_playing: self.player.playing });
+        self.player.looping = true;
+        self.player.playing = true;
+        ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(true));
+    }
+
+    fn leave_presentation(&mut self, ctx: &egui::Context) {
+        if let Some(p) = self.present.take() {
+            self.player.playing = p.was_playing;
+        }
+        ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(false));
+    }
+
+    /// Picks up the end of a video export.
+    fn poll_video(&mut self, ctx: &egui::Context) {
+        let Some(v) = &mut self.video else { return };
+        match v.poll() {
+            None => ctx.request_repaint_after(Duration::from_millis(200)),
+            Some(outcome) => {
+                let line = outcome.unwrap_or_else(|e| e);
+                self.status = line.clone();
+                if let Some(s) = &mut self.shown {
+                    s.export_message = Some(line);
+                }
+                self.video = None;
+            }
+        }
+    }
+
+    /// Whether presentation mode is on.
+    pub fn is_presenting(&self) -> bool {
+        self.present.is_some()
+    }
+
+    /// Whether a video export is running.
+    pub fn is_exporting_video(&self) -> bool {
+        self.video.is_some()
     }
 
     /// The frame statistics' closing line.
@@ -568,6 +661,9 @@ impl TaktApp {
             }
             if i.consume_shortcut(&KeyboardShortcut::new(Modifiers::NONE, Key::Space)) {
                 self.player.toggle(cycle);
+            }
+            if i.consume_shortcut(&KeyboardShortcut::new(Modifiers::NONE, Key::F11)) {
+                self.cmds.push(Command::Present);
             }
         });
         if typing {
@@ -700,6 +796,11 @@ impl TaktApp {
                     let name = format!("{}.solution.json", self.doc.title().trim_end_matches(".cell.json"));
                     self.file_dialog = Some(FileDialog::near(Purpose::SaveSolution, self.doc.path(), &name));
                 }
+                Command::ExportVideo => {
+                    let name = format!("{}.mp4", self.doc.title().trim_end_matches(".cell.json"));
+                    self.file_dialog = Some(FileDialog::near(Purpose::SaveVideo, self.doc.path(), &name));
+                }
+                Command::Present => self.enter_presentation(ctx),
                 Command::Export(f) => {
                     self.export_format = Some(f);
                     self.file_dialog = Some(FileDialog::near(Purpose::ExportFolder, self.doc.path(), &format!("programs-{}", f.name())));
@@ -868,6 +969,10 @@ impl TaktApp {
                 if ui.button("Fit (F)").clicked() {
                     self.viewport.fit();
                 }
+                ui.separator();
+                if ui.add(egui::Button::new("Present").shortcut_text("F11")).clicked() {
+                    self.cmds.push(Command::Present);
+                }
             });
             ui.separator();
             self.run_bar(ui);
@@ -987,7 +1092,12 @@ impl TaktApp {
         let stale = self.displayed_stale();
         let mut cmds = Vec::new();
         egui::ScrollArea::vertical().id_salt("results").show(ui, |ui| {
-            panels::results::show(ui, self.doc.cell(), self.displayed(), live, stale, &mut cmds);
+            panels::results::show(ui, self.doc.cell(), self.displayed(), live, stale, self.video.is_some(), &mut cmds);
+            if let Some(v) = &self.video {
+                if v.ui(ui) {
+                    v.cancel();
+                }
+            }
         });
         self.cmds.extend(cmds);
     }
@@ -1126,11 +1236,19 @@ impl TaktApp {
             (self.doc.state(), self.generation).hash(&mut h);
             h.finish()
         };
-        if self.opts.orbit {
+        if self.opts.orbit || self.present.is_some_and(|p| p.orbit) {
             self.viewport.camera.orbit(0.5, 0.0);
             ui.ctx().request_repaint();
         }
-        let input = ViewInput { solution, poses: &poses, roadmap, stale, content, live: self.run.is_some() };
+        // Presenting: the tool paths so far and the welded targets, as in a film.
+        let progress = match (self.present, shown.and_then(|s| s.timeline.as_ref())) {
+            (Some(_), Some(tl)) if !stale => {
+                let t = self.player.time;
+                Some(crate::render::Progress { travelled: tl.robots.iter().map(|r| r.travelled(t)).collect(), welded: tl.welded(cell, t) })
+            }
+            _ => None,
+        };
+        let input = ViewInput { solution, poses: &poses, roadmap, stale, content, live: self.run.is_some(), progress: progress.as_ref() };
         let before = self.st.selection;
         self.viewport.show(ui, &mut self.doc, &mut self.st, &input);
         // A pick in the view brings its editor up.
@@ -1247,6 +1365,11 @@ impl TaktApp {
                         Ok(()) => format!("exported the solution to {}", path.display()),
                         Err(e) => e.to_string(),
                     });
+                }
+            }
+            Purpose::SaveVideo => {
+                if let Some(s) = &self.shown {
+                    self.video = Some(video_export::VideoExport::start(self.doc.cell().clone(), s.solution.clone(), path));
                 }
             }
             Purpose::ExportFolder => {

@@ -156,6 +156,8 @@ pub struct ViewInput<'a> {
     pub content: u64,
     /// An optimiser run is in progress (its live best is shown).
     pub live: bool,
+    /// The cycle played so far (presentation mode), drawn as a film draws it.
+    pub progress: Option<&'a crate::render::Progress>,
 }
 
 /// The view's state between frames.
@@ -355,6 +357,10 @@ impl Viewport {
                 v.to_bits().hash(&mut h);
             }
         }
+        if let Some(p) = input.progress {
+            p.welded.hash(&mut h);
+            p.travelled.iter().map(Vec::len).for_each(|n| n.hash(&mut h));
+        }
         let key = h.finish();
         if let Some((k, s)) = &self.scene {
             if *k == key {
@@ -370,7 +376,7 @@ impl Viewport {
             hover: st.hover,
             stale: input.stale,
             layers: st.layers,
-            progress: None,
+            progress: input.progress,
         }));
         self.rebuilds += 1;
         self.scene = Some((key, scene.clone()));

@@ -15,7 +15,7 @@ use super::render_cmd::load_solution_of;
 use super::{out, CliError};
 use crate::cell::Cell;
 use crate::record::encode::Format;
-use crate::record::{record, Film, FilmOptions, View, FILM_SAMPLES};
+use crate::record::{record_to_file, Film, FilmOptions, View, FILM_SAMPLES};
 use crate::render::headless::{parse_size, Headless};
 use std::io::{IsTerminal, Write};
 use std::path::Path;
@@ -71,12 +71,11 @@ pub fn run(a: &RecordArgs<'_>) -> Result<(), CliError> {
         }
         true
     };
-    let bytes = record(&film, &mut gpu, format, &mut bar).map_err(CliError::failed)?.ok_or_else(|| CliError::failed("cancelled"))?;
+    let bytes = record_to_file(&film, &mut gpu, a.out, &mut bar).map_err(CliError::failed)?.ok_or_else(|| CliError::failed("cancelled"))?;
     let seconds = started.elapsed().as_secs_f64();
     if show {
         eprintln!();
     }
-    crate::atomic::write_replacing(a.out, &bytes, false).map_err(|e| CliError::failed(format!("{}: cannot write: {e}", a.out.display())))?;
     let frames = film.frames();
     let rate = frames as f64 / seconds.max(1e-9);
     if a.json {
@@ -85,7 +84,7 @@ pub fn run(a: &RecordArgs<'_>) -> Result<(), CliError> {
             "duration_s": film.duration(),
             "size": size,
             "fps": a.fps,
-            "bytes": bytes.len(),
+            "bytes": bytes,
             "seconds": seconds,
             "frames_per_second": rate,
             "adapter": gpu.adapter.name,
@@ -103,7 +102,7 @@ pub fn run(a: &RecordArgs<'_>) -> Result<(), CliError> {
             film.timeline().cycle,
             a.loops,
             a.speed,
-            bytes.len() as f64 / 1e6,
+            bytes as f64 / 1e6,
             rate / a.fps as f64,
             gpu.adapter.name
         );

@@ -186,18 +186,23 @@ impl Film {
 
     /// The caption at cycle time `t`.
     pub fn caption(&self, t: f64) -> Caption {
-        let speed = if self.options.speed == 1.0 { String::new() } else { format!("  ·  ×{} speed", trim(self.options.speed)) };
-        let items = self
-            .timeline
-            .robots
-            .iter()
-            .map(|r| {
-                let name = &self.cell.robots[r.robot].name;
-                Item { text: format!("{name} {}", r.state(t)), swatch: Some(srgb(palette::robot_color(r.robot))) }
-            })
-            .collect();
-        Caption { title: format!("{}  ·  cycle {:.2} s{speed}", self.cell.name, self.timeline.cycle), clock: format!("t = {t:5.2} s"), items }
+        caption_at(&self.cell, &self.timeline, t, self.options.speed)
     }
+}
+
+/// The caption of `timeline` (a cycle of `cell`) at cycle time `t`, played at `speed`:
+/// the film's and the app's presentation mode's.
+pub fn caption_at(cell: &Cell, timeline: &Timeline, t: f64, speed: f64) -> Caption {
+    let speed = if speed == 1.0 { String::new() } else { format!("  ·  ×{} speed", trim(speed)) };
+    let items = timeline
+        .robots
+        .iter()
+        .map(|r| {
+            let name = cell.robots.get(r.robot).map_or("?", |c| c.name.as_str());
+            Item { text: format!("{name} {}", r.state(t)), swatch: Some(srgb(palette::robot_color(r.robot))) }
+        })
+        .collect();
+    Caption { title: format!("{}  ·  cycle {:.2} s{speed}", cell.name, timeline.cycle), clock: format!("t = {t:5.2} s"), items }
 }
 
 fn trim(x: f64) -> String {
@@ -246,6 +251,16 @@ fn light_copy(cell: &Cell, grid: f32) -> Cell {
         r.model = model;
     }
     out
+}
+
+/// Films `film` into the video file `path` (format by its extension), written atomically
+/// (no partial file; an old file stays until the new one is complete). Returns the
+/// file's size, or `None` when `progress` cancelled.
+pub fn record_to_file(film: &Film, gpu: &mut Headless, path: &std::path::Path, progress: &mut dyn FnMut(usize, usize) -> bool) -> Result<Option<usize>, String> {
+    let format = encode::Format::from_path(path)?;
+    let Some(bytes) = record(film, gpu, format, progress)? else { return Ok(None) };
+    crate::atomic::write_replacing(path, &bytes, false).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    Ok(Some(bytes.len()))
 }
 
 /// Renders every frame of `film` on `gpu` and encodes them into `format`, calling

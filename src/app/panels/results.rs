@@ -10,7 +10,7 @@ use egui::{Color32, RichText, Ui};
 
 /// Shows the results of `shown` (the finished or live solution); `stale` when the cell
 /// changed since. Pushes the commands of its buttons.
-pub fn show(ui: &mut Ui, cell: &Cell, shown: Option<&Shown>, live: bool, stale: bool, cmds: &mut Vec<Command>) {
+pub fn show(ui: &mut Ui, cell: &Cell, shown: Option<&Shown>, live: bool, stale: bool, filming: bool, cmds: &mut Vec<Command>) {
     let Some(shown) = shown else {
         ui.weak("No solution yet. Press ▶ Run (F5) to optimise the cell.");
         return;
@@ -63,6 +63,12 @@ pub fn show(ui: &mut Ui, cell: &Cell, shown: Option<&Shown>, live: bool, stale: 
         ui.horizontal_wrapped(|ui| {
             if ui.button("💾 Save solution…").clicked() {
                 cmds.push(Command::SaveSolution);
+            }
+            if ui.add_enabled(!filming && !stale, egui::Button::new("🎬 Export video…")).on_hover_text("A film of the cycle (MP4 or GIF, 1280×720, 30 fps), as `takt record` makes it").clicked() {
+                cmds.push(Command::ExportVideo);
+            }
+            if ui.add_enabled(!stale, egui::Button::new("🖵 Present")).on_hover_text("Full screen, the cycle looping with a caption (F11; Esc returns)").clicked() {
+                cmds.push(Command::Present);
             }
             ui.menu_button("📤 Export programs", |ui| {
                 for f in Format::ALL {
