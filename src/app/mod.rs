@@ -1398,7 +1398,7 @@ fn save_png(img: &egui::ColorImage, path: &Path) -> Result<(), String> {
 }
 
 impl eframe::App for TaktApp {
-    /// The panels are not filled (see [`TaktApp::panel_frame`]): the window is cleared
+    /// The panels are not filled (see `TaktApp::panel_frame`): the window is cleared
     /// to their colour.
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         visuals.panel_fill.to_normalized_gamma_f32()
