@@ -231,3 +231,20 @@ fn unchanged_scenes_upload_nothing() {
     r.prepare(&gpu.device, &gpu.queue, &moved, &cam, SIZE);
     assert_eq!(r.uploads(), first + 1, "a moved robot re-uploads the solid layer only");
 }
+
+/// A device error outside an error scope (here a buffer usage wgpu refuses) comes back
+/// from the next render as an error naming the adapter, where wgpu's default handler
+/// would panic; the render after it works again.
+#[test]
+fn a_device_error_is_reported_by_the_next_render_not_a_panic() {
+    let Some(mut gpu) = headless() else { return };
+    let (cell, sol) = load();
+    let input = SceneInput { solution: Some(&sol), ..SceneInput::new(&cell) };
+    let (scene, cam) = camera(ViewPreset::Iso, &input);
+    // MAP_READ may be combined with COPY_DST only.
+    let _bad =
+        gpu.device.create_buffer(&wgpu::BufferDescriptor { label: Some("invalid on purpose"), size: 4, usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::VERTEX, mapped_at_creation: false });
+    let err = gpu.render(&scene, &cam, SIZE).expect_err("the device error is reported");
+    assert!(err.to_string().contains("failed while rendering"), "{err}");
+    assert!(gpu.render(&scene, &cam, SIZE).is_ok(), "the error is reported once");
+}

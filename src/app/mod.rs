@@ -286,6 +286,8 @@ pub struct TaktApp {
     present: Option<present::Presentation>,
     /// The video being exported.
     video: Option<video_export::VideoExport>,
+    /// The window's device's first uncaptured error (shown, not a panic).
+    device_errors: Option<Arc<Mutex<Option<String>>>>,
 }
 
 impl TaktApp {
@@ -333,6 +335,7 @@ impl TaktApp {
             export_format: None,
             present: None,
             video: None,
+            device_errors: render_state.map(|rs| crate::render::headless::catch_device_errors(&rs.device)),
         };
         if let Some(p) = app.doc.path().map(Path::to_path_buf) {
             app.recent.add(&p);
@@ -440,6 +443,7 @@ impl TaktApp {
     pub fn logic(&mut self, ctx: &egui::Context) {
         self.poll_worker();
         self.poll_video(ctx);
+        self.device_error();
         self.refresh_checks();
         self.run_commands(ctx);
         self.close_request(ctx);
@@ -540,6 +544,15 @@ impl TaktApp {
             self.player.playing = p.was_playing;
         }
         ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(false));
+    }
+
+    /// Shows the window device's error, once, instead of wgpu's panic.
+    fn device_error(&mut self) {
+        let Some(reason) = self.device_errors.as_ref().and_then(|e| e.lock().ok().and_then(|mut e| e.take())) else { return };
+        self.modal = Some(Modal::Error {
+            title: "The graphics device reported an error".into(),
+            lines: vec![reason, "The 3D view may be wrong from now on; the cell and the results are not affected. Save your work and restart takt.".into()],
+        });
     }
 
     /// Picks up the end of a video export.

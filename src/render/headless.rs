@@ -6,6 +6,7 @@ use super::camera::OrbitCamera;
 use super::gpu::{RenderTarget, Renderer, COLOR_FORMAT, DEPTH_FORMAT};
 use super::scene::Scene;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 /// Largest width or height accepted for an offscreen image, pixels.
 pub const MAX_SIZE: u32 = 8192;
@@ -19,6 +20,15 @@ pub enum RenderError {
     /// The adapter refused a device.
     #[error("the graphics adapter {adapter} refused a device: {reason}")]
     Device {
+        /// Adapter name.
+        adapter: String,
+        /// The driver's message.
+        reason: String,
+    },
+    /// The device reported an error while rendering (a validation error, lost device,
+    /// out of memory): the frame is not delivered.
+    #[error("the graphics adapter {adapter} failed while rendering: {reason}")]
+    Failed {
         /// Adapter name.
         adapter: String,
         /// The driver's message.
@@ -62,6 +72,9 @@ pub struct Headless {
     /// The last frame's target and readback buffer, reused while the size stays (a film
     /// renders hundreds of frames of one size).
     frame: Option<([u32; 2], RenderTarget, wgpu::Buffer)>,
+    /// The first error the device reported outside an error scope (wgpu's default
+    /// handler would panic): returned by the next render.
+    errors: Arc<Mutex<Option<String>>>,
 }
 
 impl Headless {
@@ -111,9 +124,10 @@ impl Headless {
             trace: Default::default(),
         }))
         .map_err(|e| RenderError::Device { adapter: info.name.clone(), reason: e.to_string() })?;
+        let errors = catch_device_errors(&device);
         let renderer = Renderer::new(&device, COLOR_FORMAT, samples);
         let view_formats = super::gpu::supports_view_formats(&adapter);
-        Ok(Headless { device, queue, adapter: info, max_size, renderer, view_formats, frame: None })
+        Ok(Headless { device, queue, adapter: info, max_size, renderer, view_formats, frame: None, errors })
     }
 
     /// MSAA samples used.
@@ -169,8 +183,24 @@ impl Headless {
             }
         }
         readback.unmap();
+        if let Some(reason) = self.errors.lock().ok().and_then(|mut e| e.take()) {
+            return Err(RenderError::Failed { adapter: self.adapter.name.clone(), reason });
+        }
         image::RgbaImage::from_raw(width, height, pixels).ok_or_else(|| RenderError::Readback("image buffer has the wrong length".into()))
     }
+}
+
+/// Installs a handler for `device`'s uncaptured errors that keeps the first one (instead
+/// of wgpu's default, which panics); the caller reads and clears it.
+pub fn catch_device_errors(device: &wgpu::Device) -> Arc<Mutex<Option<String>>> {
+    let errors: Arc<Mutex<Option<String>>> = Arc::default();
+    let sink = errors.clone();
+    device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+        if let Ok(mut slot) = sink.lock() {
+            slot.get_or_insert_with(|| e.to_string());
+        }
+    }));
+    errors
 }
 
 /// Writes `img` as a PNG at `path` atomically (temporary file, then rename), so a
