@@ -255,3 +255,37 @@ fn a_mesh_of_degenerate_triangles_gets_one_verdict_from_validate_and_solve() {
     refused(&takt(&["solve", cell, "--no-plan", "--iterations", "10"]), &["flat", "flat.stl"]);
     refused(&takt(&["solve", cell, "--seconds", "1"]), &["flat", "flat.stl"]);
 }
+
+/// A 1 s budget holds on thousands of targets: past the deadline the construction
+/// appends (in a chain through the neighbour lists) instead of trying every position,
+/// the local searches stop, and the neighbour lists come from a k-d tree — before, 5000
+/// targets took 35 s. The plan is still complete. Two cores, debug build: 1.3 s here.
+#[test]
+fn the_time_budget_holds_on_thousands_of_targets() {
+    let mut cell: serde_json::Value = serde_json::from_str(&std::fs::read_to_string("assets/cells/p1.cell.json").unwrap()).unwrap();
+    let base = cell["targets"].as_array().unwrap().clone();
+    // Copies of p1's targets, each moved by up to ±20 mm (deterministic).
+    let targets: Vec<serde_json::Value> = (0..5000)
+        .map(|k| {
+            let mut t = base[k % base.len()].clone();
+            t["id"] = format!("T{k:05}").into();
+            for (a, x) in t["xyz"].as_array_mut().unwrap().iter_mut().enumerate() {
+                let jitter = (((k * 7919 + a * 104729) % 4001) as f64 - 2000.0) / 100.0;
+                *x = (x.as_f64().unwrap() + jitter).into();
+            }
+            t
+        })
+        .collect();
+    cell["targets"] = targets.into();
+    let dir = tempfile::tempdir().unwrap();
+    let (path, out) = (dir.path().join("big.cell.json"), dir.path().join("big.solution.json"));
+    std::fs::write(&path, cell.to_string()).unwrap();
+    let started = std::time::Instant::now();
+    let o = takt(&["solve", path.to_str().unwrap(), "--no-plan", "--seconds", "1", "--out", out.to_str().unwrap()]);
+    let wall = started.elapsed().as_secs_f64();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(wall < 15.0, "a 1 s budget took {wall:.1} s");
+    let sol: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let assigned: usize = sol["robots"].as_array().unwrap().iter().map(|r| r["targets"].as_array().unwrap().len()).sum();
+    assert_eq!(assigned, 5000, "every target in the plan");
+}

@@ -66,6 +66,13 @@ impl<C: NodeCost> Instance<C> {
                 others.into_iter().map(|(_, b)| b).collect()
             })
             .collect();
+        Self::with_neighbours(name, cluster_names, service, vehicles, cost, neighbors)
+    }
+
+    /// Builds an instance with neighbour lists computed by the caller (nearest first;
+    /// e.g. from a spatial index, where [`Instance::new`]'s all-pairs ranking would cost
+    /// more than the search's budget on tens of thousands of clusters).
+    pub fn with_neighbours(name: String, cluster_names: Vec<String>, service: Vec<f64>, vehicles: Vec<Vehicle>, cost: C, neighbors: Vec<Vec<u32>>) -> Self {
         Instance { name, cluster_names, service, vehicles, cost, neighbors }
     }
 

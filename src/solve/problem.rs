@@ -211,7 +211,11 @@ impl Problem {
         let names = cell.targets.iter().map(|t| t.id.clone()).collect();
         let service = cell.targets.iter().map(|t| t.process_time).collect();
         let positions: Vec<glam::DVec3> = cell.targets.iter().map(|t| t.pose.translation).collect();
-        let instance = Instance::new(cell.name.clone(), names, service, vehicles, costs, NEIGHBOURS, |a, b| positions[a].distance(positions[b]));
+        let instance = if positions.len() > ALL_PAIRS_NEIGHBOURS {
+            Instance::with_neighbours(cell.name.clone(), names, service, vehicles, costs, nearest_targets(&positions, NEIGHBOURS))
+        } else {
+            Instance::new(cell.name.clone(), names, service, vehicles, costs, NEIGHBOURS, |a, b| positions[a].distance(positions[b]))
+        };
         Ok(Problem { instance, nodes })
     }
 
@@ -219,4 +223,24 @@ impl Problem {
     pub fn config_count(&self, r: usize, t: usize) -> usize {
         self.instance.vehicles[r].options[t].len()
     }
+}
+
+/// Above this many targets the neighbour lists come from a k-d tree instead of ranking
+/// all pairs (20,000 targets: 400 M distances, seconds of a 2 s budget).
+const ALL_PAIRS_NEIGHBOURS: usize = 2000;
+
+/// The `k` nearest other targets of each target by distance (a k-d tree; ties in
+/// the tree's order; a target at the same place as more than `k` others may miss some
+/// of them, which only narrows the search's neighbourhoods).
+fn nearest_targets(positions: &[glam::DVec3], k: usize) -> Vec<Vec<u32>> {
+    use rayon::prelude::*;
+    // The immutable tree takes any number of targets at one coordinate (the mutable one
+    // cannot split a bucket of equal values).
+    let points: Vec<[f64; 3]> = positions.iter().map(|p| p.to_array()).collect();
+    let tree: kiddo::ImmutableKdTree<f64, 3> = kiddo::ImmutableKdTree::new_from_slice(&points);
+    let want = std::num::NonZeroUsize::new(k + 1).unwrap_or(std::num::NonZeroUsize::MIN);
+    (0..points.len())
+        .into_par_iter()
+        .map(|a| tree.nearest_n::<kiddo::SquaredEuclidean>(&points[a], want).into_iter().filter(|n| n.item as usize != a).take(k).map(|n| n.item as u32).collect())
+        .collect()
 }

@@ -75,6 +75,10 @@ struct Search<'a, C: NodeCost> {
     dp: DpScratch,
     buf_nodes: Vec<NodeId>,
     removed: Vec<u32>,
+    /// The run's stop: past its deadline (or cancelled), construction appends instead of
+    /// searching every position and the local searches end early, so the budget holds
+    /// however many clusters there are (the plan is still complete).
+    stop: Stop,
 }
 
 impl<'a, C: NodeCost> Search<'a, C> {
@@ -94,7 +98,25 @@ impl<'a, C: NodeCost> Search<'a, C> {
             dp: DpScratch::default(),
             buf_nodes: Vec::new(),
             removed: Vec::new(),
+            stop: Stop::default(),
         }
+    }
+
+    /// The budget is spent (the deadline passed or the run was cancelled); an
+    /// iteration-limited run is never late.
+    fn late(&self) -> bool {
+        self.stop.deadline.is_some_and(|d| Instant::now() >= d) || self.stop.cancelled()
+    }
+
+    /// Route `v`'s cheapest option of cluster `c` appended after its last node: O(options),
+    /// the construction's fallback once the budget is spent.
+    fn append_insertion(&self, c: usize, v: usize) -> Option<(usize, NodeId, f64)> {
+        let opts = &self.inst.vehicles[v].options[c];
+        let len = self.nodes[v].len();
+        let Some((a, b)) = self.neighbours_at(v, len) else { return opts.first().map(|&x| (0, x, 0.0)) };
+        let cost = &self.inst.cost;
+        let base = cost.cost(v, a, b);
+        opts.iter().map(|&x| (len, x, cost.cost(v, a, x) + cost.cost(v, x, b) - base)).min_by(|p, q| p.2.total_cmp(&q.2))
     }
 
     fn busy(&self, v: usize) -> f64 {
@@ -203,16 +225,18 @@ impl<'a, C: NodeCost> Search<'a, C> {
         let mut idx: Vec<usize> = (0..order.len()).collect();
         idx.sort_by_key(|&k| counts[k]);
         let sorted: Vec<u32> = idx.iter().map(|&k| order[k]).collect();
-        for &c in &sorted {
+        for (k, &c) in sorted.iter().enumerate() {
+            if self.late() {
+                self.append_in_chain(&sorted[k..]);
+                break;
+            }
             let c = c as usize;
             let mut best: Option<(f64, usize, usize, NodeId, f64)> = None;
             for v in 0..self.routes.len() {
                 let Some((i, node, dt)) = self.best_insertion(c, v, blink) else { continue };
-                let nb = self.busy(v) + dt + self.inst.service[c];
-                let others = self.max_busy_except(v, usize::MAX);
-                let delta = self.w.alpha * (dt + self.inst.service[c]) + self.w.beta * (nb.max(others) - self.busy(v).max(others));
-                if best.is_none_or(|b| delta < b.0) {
-                    best = Some((delta, v, i, node, dt));
+                let d = self.insertion_delta(c, v, dt);
+                if best.is_none_or(|b| d < b.0) {
+                    best = Some((d, v, i, node, dt));
                 }
             }
             let (_, v, i, node, _) = best.expect("every cluster has an allowed vehicle (checked before solving)");
@@ -221,6 +245,49 @@ impl<'a, C: NodeCost> Search<'a, C> {
         }
         order.clear();
         self.removed = order;
+    }
+
+    /// The change of the objective when cluster `c` joins route `v` at a travel cost of `dt`.
+    fn insertion_delta(&self, c: usize, v: usize, dt: f64) -> f64 {
+        let nb = self.busy(v) + dt + self.inst.service[c];
+        let others = self.max_busy_except(v, usize::MAX);
+        self.w.alpha * (dt + self.inst.service[c]) + self.w.beta * (nb.max(others) - self.busy(v).max(others))
+    }
+
+    /// Construction once the budget is spent: `rest` appended at route ends, in a chain
+    /// through the neighbour lists (each next cluster a near one of the last when it can
+    /// be), each to the vehicle it costs least: O(clusters × (neighbours + vehicles)).
+    fn append_in_chain(&mut self, rest: &[u32]) {
+        let mut pending = vec![false; self.inst.n_clusters()];
+        rest.iter().for_each(|&c| pending[c as usize] = true);
+        let mut next_in_order = 0;
+        let mut current = rest.first().copied();
+        while let Some(c) = current {
+            let c = c as usize;
+            pending[c] = false;
+            let mut best: Option<(f64, usize, usize, NodeId, f64)> = None;
+            for v in 0..self.routes.len() {
+                let Some((i, node, dt)) = self.append_insertion(c, v) else { continue };
+                let d = self.insertion_delta(c, v, dt);
+                if best.is_none_or(|b| d < b.0) {
+                    best = Some((d, v, i, node, dt));
+                }
+            }
+            // Appended: the route's figures grow by the insertion's cost (no O(route)
+            // refresh per cluster).
+            if let Some((_, v, i, node, dt)) = best {
+                self.insert(c, v, i, node);
+                self.travel[v] += dt;
+                self.service[v] += self.inst.service[c];
+                self.pos[c] = (v as u32, i as u32);
+            }
+            current = self.inst.neighbors[c].iter().copied().find(|&n| pending[n as usize]).or_else(|| {
+                while next_in_order < rest.len() && !pending[rest[next_in_order] as usize] {
+                    next_in_order += 1;
+                }
+                rest.get(next_in_order).copied()
+            });
+        }
     }
 
     /// Removes strings of clusters around a random seed cluster (SISR adjacent strings).
@@ -279,7 +346,7 @@ impl<'a, C: NodeCost> Search<'a, C> {
         // ext = [start] + movable nodes + [end]; without a depot the first node anchors.
         let mut improved = true;
         let mut guard = 0;
-        while improved && guard < 50 {
+        while improved && guard < 50 && !self.late() {
             improved = false;
             guard += 1;
             let nodes = &self.nodes[v];
@@ -291,6 +358,9 @@ impl<'a, C: NodeCost> Search<'a, C> {
             let k = ext.len();
             // 2-opt: reverse ext[i..=j], 1 ≤ i < j ≤ k-2.
             'two: for i in 1..k.saturating_sub(2) {
+                if self.late() {
+                    break;
+                }
                 for j in i + 1..k - 1 {
                     let d = cost.cost(v, ext[i - 1], ext[j]) + cost.cost(v, ext[i], ext[j + 1]) - cost.cost(v, ext[i - 1], ext[i]) - cost.cost(v, ext[j], ext[j + 1]);
                     if d < -1e-12 {
@@ -308,7 +378,7 @@ impl<'a, C: NodeCost> Search<'a, C> {
             // or-opt: move ext[i..i+s] (s = 1..3) to between ext[j] and ext[j+1].
             'or: for s in 1..=3usize {
                 for i in 1..k.saturating_sub(s) {
-                    if i + s > k - 1 {
+                    if i + s > k - 1 || self.late() {
                         break;
                     }
                     let (p, f, l, nx) = (ext[i - 1], ext[i], ext[i + s - 1], ext[i + s]);
@@ -364,7 +434,8 @@ impl<'a, C: NodeCost> Search<'a, C> {
 
     /// Exact configuration choice for route `v` by the layered-graph DP.
     fn reoptimise_nodes(&mut self, v: usize) {
-        if !self.multi_option || self.routes[v].is_empty() {
+        // An improvement only (the nodes are valid as they are): skipped once late.
+        if !self.multi_option || self.routes[v].is_empty() || self.late() {
             return;
         }
         let mut out = std::mem::take(&mut self.buf_nodes);
@@ -390,6 +461,9 @@ impl<'a, C: NodeCost> Search<'a, C> {
             improved = false;
             passes += 1;
             for c in 0..n {
+                if self.late() {
+                    return;
+                }
                 let (u, i) = self.pos[c];
                 let (u, i) = (u as usize, i as usize);
                 // Take c out of route u, then look for a better place in another route.
@@ -435,6 +509,7 @@ impl<'a, C: NodeCost> Search<'a, C> {
 
     fn run(&mut self, stop: &Stop, opts: &SolverOptions, started: Instant, shared: &Mutex<f64>) -> (f64, Plan, u64) {
         let n = self.inst.n_clusters();
+        self.stop = stop.clone();
         match &opts.initial {
             Some(p) => self.load(p),
             None => {
