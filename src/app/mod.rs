@@ -1255,10 +1255,7 @@ impl TaktApp {
         }
         // Presenting: the tool paths so far and the welded targets, as in a film.
         let progress = match (self.present, shown.and_then(|s| s.timeline.as_ref())) {
-            (Some(_), Some(tl)) if !stale => {
-                let t = self.player.time;
-                Some(crate::render::Progress { travelled: tl.robots.iter().map(|r| r.travelled(t)).collect(), welded: tl.welded(cell, t) })
-            }
+            (Some(_), Some(tl)) if !stale => Some(crate::record::progress_at(cell, tl, self.player.time)),
             _ => None,
         };
         let input = ViewInput { solution, poses: &poses, roadmap, stale, content, live: self.run.is_some(), progress: progress.as_ref() };

@@ -60,7 +60,7 @@ fn film_still(args: &RenderArgs<'_>, cell: &Cell, solution: &Solution, t: f64, s
         return Err(CliError::bad_input(format!("--at {t}: after the cycle's end ({:.3} s)", film.timeline().cycle)));
     }
     let mut gpu = Headless::with_samples(crate::record::FILM_SAMPLES).map_err(render_error)?;
-    let img = film.frame_at(&mut gpu, t, &film.still_camera()).map_err(render_error)?;
+    let img = film.frame_at(&mut gpu, t, &film.camera(0)).map_err(render_error)?;
     save_png(&img, args.out).map_err(render_error)?;
     eprintln!("{}: the cycle at {t:.3} s of {:.3} s, {}x{}", args.out.display(), film.timeline().cycle, size[0], size[1]);
     Ok(())

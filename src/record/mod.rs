@@ -117,11 +117,6 @@ impl Film {
         Ok(film)
     }
 
-    /// The options.
-    pub fn options(&self) -> &FilmOptions {
-        &self.options
-    }
-
     /// The cycle's timeline.
     pub fn timeline(&self) -> &Timeline {
         &self.timeline
@@ -172,22 +167,23 @@ impl Film {
     pub fn frame_at(&self, gpu: &mut Headless, t: f64, camera: &OrbitCamera) -> Result<RgbaImage, RenderError> {
         let t = t.clamp(0.0, self.timeline.cycle);
         let poses = self.timeline.poses(t);
-        let progress = Progress { travelled: self.timeline.robots.iter().map(|r| r.travelled(t)).collect(), welded: self.timeline.welded(&self.cell, t) };
+        let progress = progress_at(&self.cell, &self.timeline, t);
         let input = SceneInput { solution: Some(&self.solution), poses: Some(&poses), progress: Some(&progress), ..SceneInput::new(&self.cell) };
         let mut img = gpu.render(&build_scene(&input), camera, self.options.size)?;
         self.painter.draw(&mut img, &self.caption(t));
         Ok(img)
     }
 
-    /// The camera fitted for a still of this film (its first frame's).
-    pub fn still_camera(&self) -> OrbitCamera {
-        self.camera
-    }
-
     /// The caption at cycle time `t`.
     pub fn caption(&self, t: f64) -> Caption {
         caption_at(&self.cell, &self.timeline, t, self.options.speed)
     }
+}
+
+/// How far `timeline` (a cycle of `cell`) has come at cycle time `t`, as the renderer
+/// draws it (a film's frames, the app's presentation mode).
+pub fn progress_at(cell: &Cell, timeline: &Timeline, t: f64) -> Progress {
+    Progress { travelled: timeline.robots.iter().map(|r| r.travelled(t)).collect(), welded: timeline.welded(cell, t) }
 }
 
 /// The caption of `timeline` (a cycle of `cell`) at cycle time `t`, played at `speed`:
