@@ -640,6 +640,77 @@ impl<'a> Parser<'a> {
         }
         None
     }
+    /// NODE_COORD_SECTION or DISPLAY_DATA_SECTION: `n` lines `id x y`, placed by id.
+    fn coordinate_section(&mut self, section: &'static str, n: usize) -> Result<Vec<[f64; 2]>, ReadError> {
+        let mut entries = Vec::with_capacity(n);
+        while entries.len() < n {
+            let Some((l, t)) = self.data_line() else {
+                return Err(ReadError::new(self.path, None, ReadErrorKind::Count { what: format!("{section} nodes (DIMENSION)"), expected: n, found: entries.len() }));
+            };
+            if t.split_whitespace().next().is_some_and(is_keyword) {
+                return Err(self.err(l, ReadErrorKind::Count { what: format!("{section} nodes (DIMENSION)"), expected: n, found: entries.len() }));
+            }
+            let (id, xy) = coord_line(self.path, l, t, section)?;
+            entries.push((l, id, xy));
+        }
+        place_coords(self.path, &entries, n, section)
+    }
+
+    /// EDGE_WEIGHT_SECTION in `format` for `n` nodes (the section's keyword on line
+    /// `line`): the full symmetric matrix, row-major.
+    fn edge_weight_section(&mut self, line: usize, n: usize, format: EdgeWeightFormat) -> Result<Vec<i32>, ReadError> {
+        let cells = format.cells(n).ok_or_else(|| self.err(line, ReadErrorKind::Unusable("EDGE_WEIGHT_SECTION with EDGE_WEIGHT_FORMAT FUNCTION".into())))?;
+        if n > MAX_MATRIX_NODES {
+            return Err(self.err(line, ReadErrorKind::Unusable(format!("DIMENSION {n}: an explicit matrix is read for at most {MAX_MATRIX_NODES} nodes"))));
+        }
+        let expected = format.entries(n);
+        let path = self.path;
+        let mut w = vec![0i32; n * n];
+        let mut toks = self.tokens();
+        for (k, (i, j)) in cells.enumerate() {
+            let what = || format!("EDGE_WEIGHT_SECTION ({} for DIMENSION {n}) entries", format.name());
+            let Some((l, t)) = toks.next() else {
+                return Err(ReadError::new(path, None, ReadErrorKind::Count { what: what(), expected, found: k }));
+            };
+            if is_keyword(t) {
+                return Err(ReadError::new(path, Some(l), ReadErrorKind::Count { what: what(), expected, found: k }));
+            }
+            let v = number(path, l, t, || format!("edge weight ({}, {})", i + 1, j + 1))?;
+            if v.fract() != 0.0 || v < 0.0 || v > i32::MAX as f64 {
+                return Err(ReadError::new(path, Some(l), ReadErrorKind::BadWeight(format!("edge weight ({}, {}) = {t}: must be an integer in 0..={}", i + 1, j + 1, i32::MAX))));
+            }
+            let v = v as i32;
+            if format == EdgeWeightFormat::FullMatrix {
+                w[i * n + j] = v;
+            } else {
+                w[i * n + j] = v;
+                w[j * n + i] = v;
+            }
+        }
+        toks.finish("EDGE_WEIGHT_SECTION", format!("{} for DIMENSION {n} has {expected} entries", format.name()))?;
+        if format == EdgeWeightFormat::FullMatrix {
+            // TYPE TSP and GTSP are symmetric by definition.
+            for i in 0..n {
+                for j in i + 1..n {
+                    if w[i * n + j] != w[j * n + i] {
+                        return Err(self.err(
+                            line,
+                            ReadErrorKind::BadWeight(format!(
+                                "FULL_MATRIX is not symmetric: ({}, {}) = {} but ({}, {}) = {} (asymmetric instances are not supported)",
+                                i + 1,
+                                j + 1,
+                                w[i * n + j],
+                                j + 1,
+                                i + 1,
+                                w[j * n + i]
+                            )),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(w)
+    }
 
     fn tsplib(mut self, first: usize) -> Result<BenchFile, ReadError> {
         let path = self.path;
@@ -744,18 +815,7 @@ impl<'a> Parser<'a> {
                         return Err(self.err(line, ReadErrorKind::Duplicate(section.into())));
                     }
                     let n = need_dim(dimension, section)?;
-                    let mut entries = Vec::with_capacity(n);
-                    while entries.len() < n {
-                        let Some((l, t)) = self.data_line() else {
-                            return Err(ReadError::new(path, None, ReadErrorKind::Count { what: format!("{section} nodes (DIMENSION)"), expected: n, found: entries.len() }));
-                        };
-                        if t.split_whitespace().next().is_some_and(is_keyword) {
-                            return Err(self.err(l, ReadErrorKind::Count { what: format!("{section} nodes (DIMENSION)"), expected: n, found: entries.len() }));
-                        }
-                        let (id, xy) = coord_line(path, l, t, section)?;
-                        entries.push((l, id, xy));
-                    }
-                    let c = place_coords(path, &entries, n, section)?;
+                    let c = self.coordinate_section(section, n)?;
                     if is_display {
                         display = true;
                     } else {
@@ -769,57 +829,9 @@ impl<'a> Parser<'a> {
                     }
                     let n = need_dim(dimension, "EDGE_WEIGHT_SECTION")?;
                     let format = ewf.ok_or_else(|| self.err(line, ReadErrorKind::MissingKeyword("EDGE_WEIGHT_FORMAT (before EDGE_WEIGHT_SECTION)")))?;
-                    let cells = format.cells(n).ok_or_else(|| self.err(line, ReadErrorKind::Unusable("EDGE_WEIGHT_SECTION with EDGE_WEIGHT_FORMAT FUNCTION".into())))?;
-                    if n > MAX_MATRIX_NODES {
-                        return Err(self.err(line, ReadErrorKind::Unusable(format!("DIMENSION {n}: an explicit matrix is read for at most {MAX_MATRIX_NODES} nodes"))));
-                    }
-                    let expected = format.entries(n);
-                    let mut w = vec![0i32; n * n];
-                    let mut toks = self.tokens();
-                    for (k, (i, j)) in cells.enumerate() {
-                        let what = || format!("EDGE_WEIGHT_SECTION ({} for DIMENSION {n}) entries", format.name());
-                        let Some((l, t)) = toks.next() else {
-                            return Err(ReadError::new(path, None, ReadErrorKind::Count { what: what(), expected, found: k }));
-                        };
-                        if is_keyword(t) {
-                            return Err(ReadError::new(path, Some(l), ReadErrorKind::Count { what: what(), expected, found: k }));
-                        }
-                        let v = number(path, l, t, || format!("edge weight ({}, {})", i + 1, j + 1))?;
-                        if v.fract() != 0.0 || v < 0.0 || v > i32::MAX as f64 {
-                            return Err(ReadError::new(path, Some(l), ReadErrorKind::BadWeight(format!("edge weight ({}, {}) = {t}: must be an integer in 0..={}", i + 1, j + 1, i32::MAX))));
-                        }
-                        let v = v as i32;
-                        if format == EdgeWeightFormat::FullMatrix {
-                            w[i * n + j] = v;
-                        } else {
-                            w[i * n + j] = v;
-                            w[j * n + i] = v;
-                        }
-                    }
-                    toks.finish("EDGE_WEIGHT_SECTION", format!("{} for DIMENSION {n} has {expected} entries", format.name()))?;
-                    if format == EdgeWeightFormat::FullMatrix {
-                        // TYPE TSP and GTSP are symmetric by definition.
-                        for i in 0..n {
-                            for j in i + 1..n {
-                                if w[i * n + j] != w[j * n + i] {
-                                    return Err(self.err(
-                                        line,
-                                        ReadErrorKind::BadWeight(format!(
-                                            "FULL_MATRIX is not symmetric: ({}, {}) = {} but ({}, {}) = {} (asymmetric instances are not supported)",
-                                            i + 1,
-                                            j + 1,
-                                            w[i * n + j],
-                                            j + 1,
-                                            i + 1,
-                                            w[j * n + i]
-                                        )),
-                                    ));
-                                }
-                            }
-                        }
-                    }
+                    let w = self.edge_weight_section(line, n, format)?;
                     weights = Some(w);
-                    last_section = Some(("EDGE_WEIGHT_SECTION", format!("{} for DIMENSION {n} has {expected} entries", format.name())));
+                    last_section = Some(("EDGE_WEIGHT_SECTION", format!("{} for DIMENSION {n} has {} entries", format.name(), format.entries(n))));
                 }
                 "GTSP_SET_SECTION" => {
                     if sets.is_some() {
