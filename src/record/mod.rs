@@ -264,7 +264,6 @@ pub fn record_to_file(film: &Film, gpu: &mut Headless, path: &std::path::Path, p
 /// (`Ok(None)`). Rendering and encoding run on two threads.
 pub fn record(film: &Film, gpu: &mut Headless, format: encode::Format, progress: &mut dyn FnMut(usize, usize) -> bool) -> Result<Option<Vec<u8>>, String> {
     let o = film.options;
-    format.check(o.size, o.fps)?;
     let n = film.frames();
     let render = |gpu: &mut Headless, k: usize| film.frame(gpu, k).map_err(|e| e.to_string());
     // A GIF's palette comes from the first frame and the last (every tour and target in
@@ -272,7 +271,10 @@ pub fn record(film: &Film, gpu: &mut Headless, format: encode::Format, progress:
     let first = render(gpu, 0)?;
     let last = if n > 1 { Some(render(gpu, n - 1)?) } else { None };
     let sample: Vec<&RgbaImage> = std::iter::once(&first).chain(last.as_ref()).collect();
+    // The encoder refuses a size or rate its format cannot carry.
     let mut encoder = encode::encoder(format, o.size, o.fps, &sample)?;
+    // Both are sent as they are (frame 0 and frame n − 1), not rendered again.
+    let (mut first, mut last) = (Some(first), last);
     let (tx, rx) = std::sync::mpsc::sync_channel::<RgbaImage>(4);
     std::thread::scope(|s| {
         let worker = s.spawn(move || -> Result<Box<dyn encode::Encoder>, String> {
@@ -283,10 +285,10 @@ pub fn record(film: &Film, gpu: &mut Headless, format: encode::Format, progress:
         });
         let mut feed = || -> Result<bool, String> {
             for k in 0..n {
-                let img = match k {
-                    0 => first.clone(),
-                    k if k + 1 == n => last.clone().unwrap_or_else(|| first.clone()),
-                    k => render(gpu, k)?,
+                let img = match (first.take(), k + 1 == n) {
+                    (Some(img), _) => img,
+                    (None, true) => last.take().map_or_else(|| render(gpu, k), Ok)?,
+                    (None, false) => render(gpu, k)?,
                 };
                 if tx.send(img).is_err() {
                     // The encoder stopped: its error is the one to report.
