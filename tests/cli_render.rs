@@ -2,6 +2,8 @@
 //! and foreign solutions exit 2, an unwritable output exits 1 leaving no file, and a
 //! missing graphics adapter exits 1 naming the package that provides one.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -16,20 +18,9 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-fn adapter_available() -> bool {
-    match takt::render::headless::Headless::new() {
-        Ok(_) => true,
-        Err(e) if std::env::var_os("CI").is_some() => panic!("CI needs a graphics adapter: {e}"),
-        Err(e) => {
-            eprintln!("skipping: {e}");
-            false
-        }
-    }
-}
-
 #[test]
 fn renders_a_png_of_the_requested_size() {
-    if !adapter_available() {
+    if !common::adapter_available() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -86,7 +77,7 @@ fn bad_input_exits_2() {
 
 #[test]
 fn unwritable_output_exits_1_without_a_file() {
-    if !adapter_available() {
+    if !common::adapter_available() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

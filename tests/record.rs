@@ -5,6 +5,8 @@
 //! another instant does. Bad options exit 2 and leave an old file alone.
 //! With `CI` set, a missing graphics adapter fails these tests instead of skipping them.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -16,18 +18,6 @@ const SPEED: f64 = 1.0;
 
 fn takt(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_takt")).args(args).output().expect("takt runs")
-}
-
-/// Whether rendering works here; under CI it must.
-fn have_adapter() -> bool {
-    match takt::render::headless::Headless::new() {
-        Ok(_) => true,
-        Err(e) if std::env::var_os("CI").is_some() => panic!("CI needs a graphics adapter for the film tests: {e}"),
-        Err(e) => {
-            eprintln!("skipping: {e}");
-            false
-        }
-    }
 }
 
 /// Records the p1 fixture into `out`; returns the `--json` report.
@@ -135,7 +125,7 @@ fn temp() -> tempfile::TempDir {
 
 #[test]
 fn an_mp4_decodes_to_the_frames_size_and_duration_promised_and_matches_render_at() {
-    if !have_adapter() {
+    if !common::adapter_available() {
         return;
     }
     let dir = temp();
@@ -166,7 +156,7 @@ fn an_mp4_decodes_to_the_frames_size_and_duration_promised_and_matches_render_at
 
 #[test]
 fn a_gif_decodes_to_the_frames_promised_loops_and_matches_render_at() {
-    if !have_adapter() {
+    if !common::adapter_available() {
         return;
     }
     let dir = temp();
@@ -189,7 +179,7 @@ fn a_gif_decodes_to_the_frames_promised_loops_and_matches_render_at() {
 
 #[test]
 fn an_orbit_film_turns_the_camera() {
-    if !have_adapter() {
+    if !common::adapter_available() {
         return;
     }
     let dir = temp();

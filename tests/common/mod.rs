@@ -27,3 +27,16 @@ pub fn yaml(path: &std::path::Path) -> serde_yaml::Value {
 pub fn floats(v: &serde_yaml::Value) -> Vec<f64> {
     v.as_sequence().expect("sequence").iter().map(|x| x.as_f64().expect("number")).collect()
 }
+
+/// Whether a graphics adapter opens here (rendering tests skip without one); with `CI`
+/// set a missing adapter fails the test instead.
+pub fn adapter_available() -> bool {
+    match takt::render::headless::Headless::new() {
+        Ok(_) => true,
+        Err(e) if std::env::var_os("CI").is_some() => panic!("CI needs a graphics adapter: {e}"),
+        Err(e) => {
+            eprintln!("skipping: {e}");
+            false
+        }
+    }
+}
