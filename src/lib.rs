@@ -14,6 +14,7 @@ pub mod cli;
 pub mod collide;
 pub mod export;
 mod fixed_array;
+pub mod fuzzing;
 pub mod geom;
 pub mod motion;
 pub mod record;

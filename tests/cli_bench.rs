@@ -1,7 +1,7 @@
 //! `takt bench mtsp` / `takt bench gtsp`: contract JSON, known optima on small
 //! instances, and exit 2 on bad instance files.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use std::process::{Command, Output};

@@ -1,7 +1,7 @@
 //! Bad input through the real binary: malformed URDF, missing mesh, and cell files with
 //! a NaN, a duplicate target id or an unknown robot model all exit 2 naming the problem.
 
-mod common;
+use crate::common;
 
 use std::process::{Command, Output};
 

@@ -2,7 +2,7 @@
 //! and foreign solutions exit 2, an unwritable output exits 1 leaving no file, and a
 //! missing graphics adapter exits 1 naming the package that provides one.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Output};

@@ -1,7 +1,7 @@
 //! Collision checking: obstacles, margin, meshes, self-collision, the approach corridor,
 //! segments and their resolution bound, robot pairs, errors; an ignored benchmark.
 
-mod common;
+use crate::common;
 
 use glam::DVec3;
 use rand::{RngExt, SeedableRng};
@@ -630,7 +630,7 @@ fn queries_agree_across_threads() {
 }
 
 /// Rates of configuration checks of R1 in the p4 cell (6 FANUC R-2000iC/165F, a
-/// body-in-white of 28 boxes): `cargo test --release --test collide -- --ignored --nocapture`.
+/// body-in-white of 28 boxes): `cargo test --release --test suite collide:: -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn bench_config_checks() {

@@ -268,7 +268,7 @@ fn the_corridor_limits_are_the_cells_settings() {
 /// `TAKT_CORRIDOR_SOLUTIONS` (`cell.json=solution.json` pairs, comma separated), sampled
 /// every millimetre (box and cylinder obstacles):
 /// `TAKT_CORRIDOR_SOLUTIONS=assets/cells/p3.cell.json=/tmp/p3.sol.json cargo test
-/// --release --test corridor -- --ignored --nocapture`.
+/// --release --test suite corridor:: -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn tcp_off_the_approach_axis_while_the_tip_is_in_an_obstacle() {

@@ -406,7 +406,7 @@ fn bench_prm_validates_every_edge_and_speaks_the_contract() {
     assert!(bench_prm(&cell, "R1", 0, 1).unwrap_err().contains("nodes"));
 }
 
-/// `cargo test --release --test plan -- --ignored --nocapture`: `bench prm` for the
+/// `cargo test --release --test suite plan:: -- --ignored --nocapture`: `bench prm` for the
 /// R-2000iC/165F in the demo cells, 7,000 nodes, every edge validated, one core.
 #[test]
 #[ignore]
@@ -439,7 +439,7 @@ fn bench_prm_7000_nodes() {
     }
 }
 
-/// `cargo test --release --test plan -- --ignored --nocapture`: queries between the
+/// `cargo test --release --test suite plan:: -- --ignored --nocapture`: queries between the
 /// weld configurations of R1 in the demo cell p4 (the approach corridors at both ends), on a
 /// lazily validated 5,000-node roadmap: success, via points, time and work per query.
 #[test]
@@ -498,7 +498,7 @@ fn bench_queries_between_targets() {
     );
 }
 
-/// `cargo test --release --test plan -- --ignored certification`: every edge of the
+/// `cargo test --release --test suite plan::certification -- --ignored`: every edge of the
 /// 7,000-node roadmaps of R1 in p3 and p4 (about 44,000 edges each) certified and
 /// checked with the fixed-step rule: the same answer for every edge (about a minute).
 #[test]

@@ -5,7 +5,7 @@
 //! another instant does. Bad options exit 2 and leave an old file alone.
 //! With `CI` set, a missing graphics adapter fails these tests instead of skipping them.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

@@ -5,7 +5,7 @@
 //! does catch a robot in another pose.
 //!
 //! Regenerate the references after an intended change of the drawing:
-//! `TAKT_UPDATE_SNAPSHOTS=1 cargo test --test render` (then look at them).
+//! `TAKT_UPDATE_SNAPSHOTS=1 cargo test --test suite render::` (then look at them).
 //! With `CI` set, a missing graphics adapter fails these tests instead of skipping them.
 
 use glam::Vec2;

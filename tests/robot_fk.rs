@@ -1,6 +1,6 @@
 //! Forward kinematics of the built-in models against the shared anchors and URDFs.
 
-mod common;
+use crate::common;
 
 use glam::DVec3;
 use takt::geom::{joints_from_deg, Joints, Pose};

@@ -3,7 +3,7 @@
 //! collision hulls) lies inside the model, link by link. The containment test here is
 //! its own: each box's face distances in its frame.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use takt::robot::{catalog, RobotModel, Shape, TriMesh};

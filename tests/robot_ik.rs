@@ -1,6 +1,6 @@
 //! Inverse kinematics: completeness on random configurations and the shared OPW cases.
 
-mod common;
+use crate::common;
 
 use takt::geom::{joints_from_deg, Joints, Pose};
 use takt::robot::catalog;

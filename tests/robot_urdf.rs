@@ -1,6 +1,6 @@
 //! Loading URDFs with meshes, OPW extraction, and the errors for bad descriptions.
 
-mod common;
+use crate::common;
 
 use takt::robot::spec::RobotSpec;
 use takt::robot::urdf::{load_urdf, UrdfOptions};

@@ -946,6 +946,11 @@ fn read_sets(mut toks: Tokens<'_, '_>, n: usize, m: usize) -> Result<Vec<Vec<u32
 /// Reads a TSPLIB `.tour` file: the 1-based node ids of `TOUR_SECTION` up to `-1`.
 pub fn read_tour(path: &Path) -> Result<Vec<u32>, ReadError> {
     let text = std::fs::read_to_string(path).map_err(|e| ReadError::new(path, None, ReadErrorKind::Io(e)))?;
+    parse_tour(path, &text)
+}
+
+/// Parses the text of a TSPLIB `.tour` file; `path` only names it in errors.
+pub fn parse_tour(path: &Path, text: &str) -> Result<Vec<u32>, ReadError> {
     let mut in_section = false;
     let mut tour = Vec::new();
     for (k, l) in text.lines().enumerate() {
