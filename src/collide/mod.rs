@@ -108,7 +108,7 @@
 //!
 //! Measured in release on the p4 cell (6 FANUC R-2000iC/165F, a body-in-white of 28
 //! boxes), one core: about 1.0 M checks/s for random configurations and 1.3 M/s near the
-//! body (`cargo test --release --test suite collide:: -- --ignored --nocapture`).
+//! body (`cargo bench --bench planning -- config_checks`).
 //!
 mod bounds;
 mod certify;

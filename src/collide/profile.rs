@@ -1,4 +1,5 @@
-//! Ignored profiling tests of the hot path (`cargo test --release --lib
+//! Ignored profiling tests of the hot path, kept here rather than in `benches/` because
+//! they read crate-private call counters and shapes (`cargo test --release --lib
 //! collide::profile -- --ignored --nocapture`; `callgrind_random` is meant for
 //! `valgrind --tool=callgrind`, with `CG_N` configurations, `CG_NEAR` for
 //! configurations near the body).
