@@ -473,3 +473,41 @@ fn a_hidden_window_still_drains_the_solver_and_finishes_the_run() {
     }
     assert!(app.solution().is_some(), "the finished run's solution is shown");
 }
+
+/// An uncoordinated plan run as planned: at the instant two robots first come closer
+/// than the margin (found by the timeline's own sampling, not the app's), the playback
+/// bar names the touching bodies; at the start (all at home) it names none.
+#[test]
+fn an_uncoordinated_plan_marks_the_robots_that_meet_during_playback() {
+    // Two FANUCs 2.4 m apart facing each other, each with one weld in the middle, 200 mm
+    // from the other's: started together, their arms meet.
+    let text = r#"{"format": "takt-cell/1", "name": "face to face",
+      "robots": [
+        {"name": "R1", "model": "fanuc-r2000ic-165f", "base": {"xyz": [0, 0, 0], "wpr": [0, 0, 0]}, "home": [0, -30, 15, 0, -105, 0], "tool": {"xyz": [0, 0, 450]}},
+        {"name": "R2", "model": "fanuc-r2000ic-165f", "base": {"xyz": [2400, 0, 0], "wpr": [0, 0, 180]}, "home": [0, -30, 15, 0, -105, 0], "tool": {"xyz": [0, 0, 450]}}],
+      "targets": [
+        {"id": "A", "xyz": [1100, 0, 900], "wpr": [180, 0, 0], "robots": ["R1"]},
+        {"id": "B", "xyz": [1300, 0, 900], "wpr": [180, 0, 0], "robots": ["R2"]}],
+      "settings": {"seconds": 1}}"#;
+    let cell = takt::cell::Cell::from_json_str(text, std::path::Path::new("face.cell.json"), std::path::Path::new(".")).unwrap();
+    let Some(mut h) = harness(Document::new(cell, None), [1400.0, 900.0]) else { return };
+    h.state_mut().ui_state_mut().plan_paths = false;
+    h.state_mut().ui_state_mut().coordination = takt::solve::coord::Coordination::Off;
+    h.state_mut().command(Command::Run);
+    h.run_steps(1);
+    step_until(&mut h, Duration::from_secs(120), |a| !a.is_solving());
+    let sol = h.state().solution().expect("a solution").clone();
+    let cell = h.state().document().cell().clone();
+    let tl = takt::timeline::Timeline::new(&cell, &sol).expect("the solution fits the cell");
+    let world = takt::collide::World::new(&cell).unwrap();
+    let meets = tl.first_contacts(&world, 0.01);
+    assert!(!meets.is_empty(), "the two robots meet in the middle when not coordinated");
+    h.state_mut().seek(meets[0].2);
+    h.run_steps(3);
+    let label = h.query_by_label_contains("robots interfere now").map(|n| format!("{n:?}"));
+    let (a, b) = (&cell.robots[meets[0].0].name, &cell.robots[meets[0].1].name);
+    assert!(label.as_ref().is_some_and(|l| l.contains(&format!("{a} ")) && l.contains(&format!("↔ {b} "))), "{label:?}");
+    h.state_mut().seek(0.0);
+    h.run_steps(3);
+    assert!(h.query_by_label_contains("robots interfere now").is_none(), "all at home: nothing touches");
+}

@@ -154,6 +154,24 @@ fn a_robot_in_another_pose_fails_the_comparison() {
     assert!(differing_share(&no_tours, &want, 8) > 0.0005, "a missing tour must change the image");
 }
 
+/// Bodies said to touch another robot are drawn in the contact colour, on that robot
+/// only, the gun included; none without contacts.
+#[test]
+fn touching_bodies_are_drawn_in_the_contact_colour() {
+    let (cell, _) = load();
+    let red = |scene: &takt::render::Scene| scene.solid.iter().filter(|(_, m)| m.color[..3] == takt::render::palette::CONTACT).count();
+    assert_eq!(red(&build_scene(&SceneInput::new(&cell))), 0);
+    let link = cell.robots[1].model.links[3].name.clone();
+    let mut contacts = vec![Vec::new(); cell.robots.len()];
+    contacts[1] = vec![link.clone()];
+    let one = red(&build_scene(&SceneInput { contacts: Some(&contacts), ..SceneInput::new(&cell) }));
+    let l = &cell.robots[1].model.links[3];
+    let pieces = if l.visual.is_empty() { l.collision.len() } else { l.visual.len() };
+    assert_eq!(one, pieces, "every piece of {link} of R2, nothing else");
+    contacts[1].push(takt::collide::TOOL_BODY.into());
+    assert_eq!(red(&build_scene(&SceneInput { contacts: Some(&contacts), ..SceneInput::new(&cell) })), pieces + 1, "and the gun");
+}
+
 #[test]
 fn robots_and_tours_show_in_their_colours() {
     let Some(mut gpu) = headless() else { return };

@@ -172,5 +172,9 @@ impl TaktApp {
         if !held.is_empty() {
             ui.label(RichText::new(format!("zones held: {}", held.join(" · "))).color(plots::HOLD_COLOR));
         }
+        // Robots closer than the margin at this instant (a plan that is not coordinated).
+        if let Some(t) = self.interference.last().filter(|t| !t.pairs.is_empty()) {
+            ui.label(RichText::new(format!("⚠ robots interfere now: {}", t.pairs.join(" · "))).color(super::panels::WARN));
+        }
     }
 }

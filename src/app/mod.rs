@@ -17,6 +17,7 @@ pub mod fields;
 pub mod file_dialog;
 pub mod frame_stats;
 pub mod gizmo;
+pub mod interference;
 pub mod lean_paint;
 pub mod panels;
 pub mod pick;
@@ -262,6 +263,8 @@ pub struct TaktApp {
     st: UiState,
     shown: Option<Shown>,
     run: Option<Running>,
+    /// Which robot bodies touch at the playback time.
+    interference: interference::Interference,
     samples: Vec<Sample>,
     player: Player,
     viewport: Viewport,
@@ -317,6 +320,7 @@ impl TaktApp {
             recent,
             st: UiState::default(),
             shown: None,
+            interference: interference::Interference::default(),
             run: None,
             samples: Vec::new(),
             player: Player::default(),
@@ -574,6 +578,13 @@ impl TaktApp {
                 self.video = None;
             }
         }
+    }
+
+    /// Moves the playback to cycle time `t` seconds (clamped to the cycle) and pauses it.
+    pub fn seek(&mut self, t: f64) {
+        let cycle = self.displayed().and_then(|s| s.timeline.as_ref()).map_or(0.0, |tl| tl.cycle);
+        self.player.time = if t.is_finite() { t.clamp(0.0, cycle) } else { 0.0 };
+        self.player.playing = false;
     }
 
     /// Whether presentation mode is on.
@@ -837,7 +848,12 @@ impl TaktApp {
             (Some(_), Some(tl)) if !stale => Some(crate::record::progress_at(cell, tl, self.player.time)),
             _ => None,
         };
-        let input = ViewInput { solution, poses: &poses, roadmap, stale, content, live: self.run.is_some(), progress: progress.as_ref() };
+        // A played plan whose robots meet shows the touching bodies (an `off` plan).
+        let touching = match solution {
+            Some(_) if !stale => Some(self.interference.at(cell, self.doc.state(), &poses)),
+            _ => None,
+        };
+        let input = ViewInput { solution, poses: &poses, roadmap, stale, content, live: self.run.is_some(), progress: progress.as_ref(), contacts: touching.map(|t| &t.bodies[..]) };
         let before = self.st.selection;
         self.viewport.show(ui, &mut self.doc, &mut self.st, &input);
         // A pick in the view brings its editor up.

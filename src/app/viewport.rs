@@ -158,6 +158,8 @@ pub struct ViewInput<'a> {
     pub live: bool,
     /// The cycle played so far (presentation mode), drawn as a film draws it.
     pub progress: Option<&'a crate::render::Progress>,
+    /// Per robot, its bodies touching another robot (drawn in the contact colour).
+    pub contacts: Option<&'a [Vec<String>]>,
 }
 
 /// The view's state between frames.
@@ -357,6 +359,7 @@ impl Viewport {
                 v.to_bits().hash(&mut h);
             }
         }
+        input.contacts.hash(&mut h);
         if let Some(p) = input.progress {
             p.welded.hash(&mut h);
             p.travelled.iter().map(Vec::len).for_each(|n| n.hash(&mut h));
@@ -377,6 +380,7 @@ impl Viewport {
             stale: input.stale,
             layers: st.layers,
             progress: input.progress,
+            contacts: input.contacts,
         }));
         self.rebuilds += 1;
         self.scene = Some((key, scene.clone()));

@@ -135,7 +135,7 @@ pub use contact::{Contact, Contacted, HomeProblem};
 pub use error::CollideError;
 pub use home::home_problems;
 pub(crate) use narrow::{mesh_contains, mesh_is_closed};
-pub use options::{CollideOptions, MAX_LINKS, MAX_PIECES, PLANNING_RESOLUTION, RESOLUTION, SELF_MARGIN, TIP_RADIUS, TOOL_RADIUS, TOOL_STANDOFF};
+pub use options::{CollideOptions, MAX_LINKS, MAX_PIECES, PLANNING_RESOLUTION, RESOLUTION, SELF_MARGIN, TIP_BODY, TIP_RADIUS, TOOL_BODY, TOOL_RADIUS, TOOL_STANDOFF};
 pub use robot_shapes::{BodyKind, ToolCylinder, ToolModel};
 pub use segment::{SegmentOrder, SegmentReport, MAX_SEGMENT_STEPS};
 pub use swept::{SweptConflict, SWEPT_MAX_TESTS, SWEPT_RESOLUTION};

@@ -15,6 +15,10 @@ pub const TOOL_STANDOFF: f64 = 0.100;
 /// Radius of the tip: a thin cylinder along the TCP z axis over the last
 /// [`TOOL_STANDOFF`] before the TCP (metres; 10 mm).
 pub const TIP_RADIUS: f64 = 0.010;
+/// The gun's body name in contacts ([`crate::collide::Contact::link`]).
+pub const TOOL_BODY: &str = "tool";
+/// The gun tip's body name in contacts.
+pub const TIP_BODY: &str = "tool tip";
 
 /// Segment resolution: between two consecutive checked configurations of a joint-space
 /// segment no point of the robot, tool included, moves more than this (metres; 10 mm,

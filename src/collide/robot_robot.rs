@@ -54,6 +54,22 @@ impl World {
         pairs.into_iter().map(|(a, b)| Contact { link: e1.shapes.bodies[a].name.clone(), with: Contacted::Robot { robot: e2.name.clone(), link: e2.shapes.bodies[b].name.clone() } }).collect()
     }
 
+    /// Every pair of robots closer than the safety margin with robot `i` at `poses[i]`:
+    /// `(a, b, contacts named from a's side)` with `a < b`, in index order. Robots
+    /// without a pose are left out.
+    pub fn robot_pair_contacts(&self, poses: &[Joints]) -> Vec<(usize, usize, Vec<Contact>)> {
+        let n = poses.len().min(self.robots.len());
+        let mut out = Vec::new();
+        for a in 0..n {
+            for b in a + 1..n {
+                if !self.robot_robot_valid(a, &poses[a], b, &poses[b]) {
+                    out.push((a, b, self.robot_robot_contacts(a, &poses[a], b, &poses[b])));
+                }
+            }
+        }
+        out
+    }
+
     /// Calls `hit(body1, body2)` for colliding body pairs until it returns `true`.
     /// `None` when the query is malformed.
     fn robot_robot(&self, r1: usize, q1: &Joints, r2: usize, q2: &Joints, m: f32, hit: &mut dyn FnMut(usize, usize) -> bool) -> Option<()> {

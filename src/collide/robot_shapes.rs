@@ -132,7 +132,7 @@ impl RobotShapes {
             bodies.push(Body { name: link.name.clone(), link: k, kind: BodyKind::Arm, pieces: start..pieces.len(), fixed: k <= first_moving });
         }
         let tool_model = if options.tool { tool_model(tool, options) } else { ToolModel { body: None, tip: None } };
-        for (cyl, kind, name) in [(tool_model.body, BodyKind::Tool, "tool"), (tool_model.tip, BodyKind::Tip, "tool tip")] {
+        for (cyl, kind, name) in [(tool_model.body, BodyKind::Tool, super::TOOL_BODY), (tool_model.tip, BodyKind::Tip, super::TIP_BODY)] {
             if let Some(c) = cyl {
                 let body = bodies.len();
                 pieces.push(cylinder_piece(body, c));

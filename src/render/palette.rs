@@ -36,6 +36,9 @@ pub const SELECTION: [f32; 3] = [1.0, 0.85, 0.0];
 pub const BACKGROUND: [f32; 3] = [0.62, 0.66, 0.71];
 /// Floor grid lines, linear RGB.
 pub const GRID: [f32; 3] = [0.42, 0.45, 0.49];
+/// Robot bodies closer than the safety margin to another robot (playback of a plan
+/// whose robots interfere).
+pub const CONTACT: [f32; 3] = [0.95, 0.12, 0.08];
 /// Roadmap nodes and edges, linear RGB.
 pub const ROADMAP: [f32; 3] = [0.10, 0.20, 0.45];
 /// The planned path highlighted on a roadmap, linear RGB.

@@ -7,7 +7,7 @@ use super::camera::Bounds;
 use super::palette;
 use super::primitives::MeshData;
 use crate::cell::{Cell, CellRobot, ObstacleShape};
-use crate::collide::{TIP_RADIUS, TOOL_RADIUS, TOOL_STANDOFF};
+use crate::collide::{TIP_BODY, TIP_RADIUS, TOOL_BODY, TOOL_RADIUS, TOOL_STANDOFF};
 use crate::geom::{Joints, Pose};
 use crate::robot::{Shape, TriMesh};
 use crate::solution::{PointKind, Solution};
@@ -194,6 +194,10 @@ pub struct SceneInput<'a> {
     /// The cycle played so far (a film frame): tool paths drawn up to the robots' poses,
     /// finished targets in their robot's colour, the others pale.
     pub progress: Option<&'a Progress>,
+    /// Per robot of the cell, the bodies (link names; `tool` / `tool tip` for the gun)
+    /// closer than the safety margin to another robot at these poses: drawn in
+    /// [`palette::CONTACT`].
+    pub contacts: Option<&'a [Vec<String>]>,
 }
 
 /// How far a played cycle has come, for [`SceneInput::progress`].
@@ -209,7 +213,7 @@ pub struct Progress {
 impl<'a> SceneInput<'a> {
     /// The cell alone, robots at home, every layer on.
     pub fn new(cell: &'a Cell) -> SceneInput<'a> {
-        SceneInput { cell, solution: None, poses: None, roadmap: None, selection: None, hover: None, stale: false, layers: Layers::default(), progress: None }
+        SceneInput { cell, solution: None, poses: None, roadmap: None, selection: None, hover: None, stale: false, layers: Layers::default(), progress: None, contacts: None }
     }
 }
 
@@ -328,7 +332,8 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
 
     for (i, robot) in cell.robots.iter().enumerate() {
         let q = input.poses.and_then(|p| p.get(i)).copied().unwrap_or(robot.home);
-        let look = RobotLook { selected: input.selection == Some(Selection::Robot(i)), hover: input.hover == Some(Selection::Robot(i)), vendor_colors: input.layers.vendor_colors };
+        let touching = input.contacts.and_then(|c| c.get(i)).map_or(&[][..], Vec::as_slice);
+        let look = RobotLook { selected: input.selection == Some(Selection::Robot(i)), hover: input.hover == Some(Selection::Robot(i)), vendor_colors: input.layers.vendor_colors, touching };
         add_robot(&mut scene, robot, i, &q, look);
     }
     if input.layers.obstacles {
@@ -378,13 +383,15 @@ fn target_owners(input: &SceneInput<'_>) -> HashMap<String, usize> {
 
 /// How one robot is drawn.
 #[derive(Clone, Copy)]
-struct RobotLook {
+struct RobotLook<'a> {
     selected: bool,
     hover: bool,
     vendor_colors: bool,
+    /// Bodies touching another robot (see [`SceneInput::contacts`]).
+    touching: &'a [String],
 }
 
-fn add_robot(scene: &mut Scene, robot: &CellRobot, index: usize, q: &Joints, look: RobotLook) {
+fn add_robot(scene: &mut Scene, robot: &CellRobot, index: usize, q: &Joints, look: RobotLook<'_>) {
     let model = &robot.model;
     let frames = model.link_frames(q);
     let highlight = |c: [f32; 3]| {
@@ -404,6 +411,7 @@ fn add_robot(scene: &mut Scene, robot: &CellRobot, index: usize, q: &Joints, loo
             // The base link reads darker in the palette look, like a real arm's base; in
             // the vendor look it carries the palette colour that ties robot and tour.
             let color = match (look.vendor_colors, g.color) {
+                _ if look.touching.contains(&link.name) => palette::CONTACT,
                 (true, Some(c)) if li > 0 => highlight([c[0], c[1], c[2]]),
                 (true, _) => body,
                 (false, _) if li == 0 => palette::shade(body, 0.45),
@@ -421,12 +429,13 @@ fn add_robot(scene: &mut Scene, robot: &CellRobot, index: usize, q: &Joints, loo
     if reach > 1e-4 {
         let standoff = (TOOL_STANDOFF as f32).min(reach);
         let s = t + (f - t) / reach * standoff;
-        let gun = palette::shade(body, 0.6);
+        let marked = |name: &str, color: [f32; 3]| if look.touching.iter().any(|b| b == name) { palette::CONTACT } else { color };
+        let gun = marked(TOOL_BODY, palette::shade(body, 0.6));
         if let Some(m) = cylinder_between(f, s, TOOL_RADIUS as f32) {
             scene.add_solid(MeshSource::Cylinder, m, rgba(gun, 1.0));
         }
         if let Some(m) = cylinder_between(s, t, TIP_RADIUS as f32) {
-            scene.add_solid(MeshSource::Cylinder, m, rgba([0.15, 0.15, 0.15], 1.0));
+            scene.add_solid(MeshSource::Cylinder, m, rgba(marked(TIP_BODY, [0.15, 0.15, 0.15]), 1.0));
         }
     }
     scene.bounds.add(to_vec3(robot.base.translation));
