@@ -44,6 +44,7 @@ fn steps_1_2_on_p1_give_both_tables_and_the_chart() {
         assert_eq!(row[8], "-11.9 %");
     }
     assert!(md.contains("--cells p1") && md.contains("--no-plan"), "the command that regenerates it");
+    assert!(runs.iter().all(|r| r[9] == "not checked"), "robots are not checked without planning");
     assert!(md.contains("![") && md.contains("(paper.png)"));
     let png = image::open(dir.path().join("paper.png")).unwrap().to_rgb8();
     assert_eq!(png.dimensions(), (1600, 1000));
@@ -68,13 +69,34 @@ fn the_full_pipeline_on_p1_plans_via_points() {
     assert!(chart.is_file() && !dir.path().join("paper.png").exists());
 }
 
+/// `--coordination post` runs through the same entry as `takt solve`: the report says
+/// so, and every run says whether its robots stay apart.
+#[test]
+fn coordinated_runs_say_whether_the_robots_stay_apart() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["bench", "paper", "--cells", "p1", "--solvers", "takt", "--seconds", "0.5", "--coordination", "post", "--out-dir", dir.path().to_str().unwrap()];
+    let out = takt(&args, &dir.path().join("cache"));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let md = std::fs::read_to_string(dir.path().join("paper.md")).unwrap();
+    assert!(md.contains("robots coordinated `post`") && md.contains("--coordination post"), "{md}");
+    let runs = table(&md, "## Every run");
+    assert_eq!(runs.len(), 5);
+    assert!(runs.iter().all(|r| r[9] == "yes" || r[9] == "no"), "{runs:?}");
+}
+
 #[test]
 fn bad_options_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_str().unwrap();
-    for (args, says) in
-        [(vec!["--cells", "p9"], "p9"), (vec!["--cells", "p1,p1"], "twice"), (vec!["--solvers", "lkh"], "lkh"), (vec!["--seconds", "0"], "--seconds"), (vec!["--seconds", "-1"], "--seconds")]
-    {
+    for (args, says) in [
+        (vec!["--cells", "p9"], "p9"),
+        (vec!["--cells", "p1,p1"], "twice"),
+        (vec!["--solvers", "lkh"], "lkh"),
+        (vec!["--seconds", "0"], "--seconds"),
+        (vec!["--seconds", "-1"], "--seconds"),
+        (vec!["--coordination", "bogus"], "bogus"),
+        (vec!["--coordination", "post"], "planned paths"),
+    ] {
         let mut all = vec!["bench", "paper", "--no-plan", "--out-dir", d];
         all.extend(&args);
         let out = takt(&all, dir.path());

@@ -33,6 +33,8 @@ use super::CliError;
 use crate::cell::{demo, Cell};
 use crate::collide::World;
 use crate::solution::{PointKind, Solution};
+use crate::solve::coord::Coordination;
+use crate::solve::entry::plan_and_coordinate;
 use crate::solve::output::{solution_from_plan, solution_with_paths, solver_info};
 use crate::solve::pipeline::{self, PipelineOptions};
 use crate::solve::plan::{default_cache_dir, Planner, QueryLimits, RoadmapParams};
@@ -62,6 +64,10 @@ pub struct PaperArgs {
     /// Steps 1-2 only: no collision-free path planning.
     #[arg(long)]
     pub no_plan: bool,
+    /// Robot–robot coordination after planning: `off` (the paper's setting: robots may
+    /// interfere), `post` or `aware`, as in `takt solve`.
+    #[arg(long, default_value = "off")]
+    pub coordination: String,
     /// Motion model of every run (default: the cells' own, `trapezoid`;
     /// `max-joint-time` is the paper's eq. (6) for reproducing its tables).
     #[arg(long)]
@@ -132,6 +138,9 @@ pub(crate) struct Figures {
     pub vias: usize,
     /// Wall time of the run, s.
     pub seconds: f64,
+    /// The robots keep the margin from each other on the shared clock (`None`: not
+    /// checked, steps 1–2).
+    pub robots_apart: Option<bool>,
 }
 
 /// The settings of the whole comparison after validation.
@@ -152,6 +161,8 @@ pub(crate) struct Settings {
     pub plan: bool,
     /// The motion model of every run.
     pub metric: crate::motion::Metric,
+    /// Robot–robot coordination after planning.
+    pub coordination: Coordination,
 }
 
 /// Runs `takt bench paper`.
@@ -238,7 +249,11 @@ fn validate(a: &PaperArgs) -> Result<Settings, CliError> {
     if let Some((name, _)) = cells.iter().find(|(_, c)| c.settings.metric != metric) {
         return Err(CliError::bad_input(format!("--cells: {name} uses another metric than {}; pass --metric to compare under one", cells[0].0)));
     }
-    Ok(Settings { cells, solvers, seconds: a.seconds, seed: a.seed, threads, jobs, plan: !a.no_plan, metric })
+    let coordination = Coordination::from_name(&a.coordination).ok_or_else(|| CliError::bad_input(format!("--coordination: unknown mode '{}' (expected off, post, aware)", a.coordination)))?;
+    if a.no_plan && coordination != Coordination::Off {
+        return Err(CliError::bad_input("--coordination post/aware needs planned paths: leave out --no-plan"));
+    }
+    Ok(Settings { cells, solvers, seconds: a.seconds, seed: a.seed, threads, jobs, plan: !a.no_plan, metric, coordination })
 }
 
 /// With planning: every cell's collision world, its roadmaps built into the cache once
@@ -250,7 +265,17 @@ fn build_worlds(s: &Settings, cache: &Path) -> Result<Vec<World>, CliError> {
     let mut worlds = Vec::with_capacity(s.cells.len());
     for (name, cell) in &s.cells {
         let bad = |e: String| CliError::bad_input(format!("{}: {e}", demo::origin(name).display()));
-        let world = World::for_planning_alone(cell).map_err(|e| bad(e.to_string()))?;
+        // Coordinated runs plan around the neighbours at home, as `takt solve` does; the
+        // paper's setting plans every robot alone.
+        let world = if s.coordination == Coordination::Off {
+            World::for_planning_alone(cell).map_err(|e| bad(e.to_string()))?
+        } else {
+            let prepared = crate::solve::pipeline::prepare(cell).map_err(bad)?;
+            if let Some(note) = prepared.note {
+                eprintln!("{name}: {note}");
+            }
+            prepared.world
+        };
         world.check_homes().map_err(|e| bad(e.to_string()))?;
         let started = Instant::now();
         let (_, cached) = Planner::new(cell, &world, &roadmap_params(s), QueryLimits::default(), Some(cache)).map_err(|e| CliError::failed(format!("{name}: {e}")))?;
@@ -281,16 +306,21 @@ fn run_one(cell: &Cell, world: Option<&World>, solver: SolverKind, f: Formulatio
             let mut problem = Problem::build_checked(cell, Some(world)).map_err(|e| e.to_string())?;
             let (planner, _) = Planner::new(cell, world, &roadmap_params(s), QueryLimits::default(), Some(cache)).map_err(|e| e.to_string())?;
             let popts = PipelineOptions { solver, seconds: s.seconds, ..PipelineOptions::default() };
-            let outcome = pipeline::run(&mut problem, world, &planner, weights, &stop, &opts, &popts).map_err(|e| e.to_string())?;
-            if !outcome.collision_free() {
-                return Err(format!("no collision-free path for {} segment(s)", outcome.failed.len()));
+            let build = |problem: &Problem, outcome: &pipeline::PipelineResult| {
+                solution_with_paths(cell, problem, &outcome.result.plan, weights, solver_info(solver, s.seed, &outcome.result), &|r, x, y| outcome.via(r, x, y), true)
+            };
+            let done = plan_and_coordinate(cell, world, &mut problem, &planner, weights, &stop, &opts, &popts, s.coordination, &build)?;
+            if !done.outcome.collision_free() {
+                return Err(format!("no collision-free path for {} segment(s)", done.outcome.failed.len()));
             }
-            let via = |r: usize, x, y| outcome.via(r, x, y);
-            solution_with_paths(cell, &problem, &outcome.result.plan, weights, solver_info(solver, s.seed, &outcome.result), &via, true)
+            done.solution
         }
     };
+    // Off: false where two robots can come closer than the margin at some timing (the
+    // paper does not ask); post/aware: false where a conflict stayed unresolved.
+    let robots_apart = world.map(|_| solution.collision_free);
     let vias = solution.robots.iter().map(|r| r.path.iter().filter(|p| p.kind == PointKind::Via).count()).sum();
-    Ok(Figures { cycle_time: solution.cycle_time, total_motion: solution.total_motion, objective: solution.objective, vias, seconds: started.elapsed().as_secs_f64() })
+    Ok(Figures { cycle_time: solution.cycle_time, total_motion: solution.total_motion, objective: solution.objective, vias, seconds: started.elapsed().as_secs_f64(), robots_apart })
 }
 
 /// The command line that regenerates the results (the options that differ from the
@@ -308,6 +338,9 @@ fn command_line(a: &PaperArgs) -> String {
     }
     if a.no_plan {
         s += " --no-plan";
+    }
+    if a.coordination != "off" {
+        s += &format!(" --coordination {}", a.coordination);
     }
     if let Some(m) = &a.metric {
         s += &format!(" --metric {m}");

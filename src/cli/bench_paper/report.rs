@@ -2,6 +2,7 @@
 //! change of the sum-max formulation over the single-criterion ones per cell and solver.
 
 use super::{Figures, Formulation, Run, Settings, FORMULATIONS, PAPER_IMPROVEMENT};
+use crate::solve::coord::Coordination;
 use crate::solve::sequence::SolverKind;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -90,8 +91,11 @@ pub(crate) fn changes(runs: &[Run]) -> Vec<Change> {
 /// The whole report: what was run, every run, the changes, the chart.
 pub(crate) fn markdown(runs: &[Run], s: &Settings, command: &str, chart: &Path, table: &Path) -> String {
     let mut m = String::new();
-    let steps =
-        if s.plan { "steps 1–3 (paths clear of the obstacles, with via points; robots not coordinated, the paper's setting)" } else { "steps 1–2 (--no-plan: segments not collision-checked)" };
+    let steps = match (s.plan, s.coordination) {
+        (false, _) => "steps 1–2 (--no-plan: segments not collision-checked)".to_string(),
+        (true, Coordination::Off) => "steps 1–3 (paths clear of the obstacles, with via points; robots not coordinated, the paper's setting)".to_string(),
+        (true, mode) => format!("steps 1–3 (paths clear of the obstacles, with via points), robots coordinated `{}` (interlock waits count in the busy times)", mode.name()),
+    };
     let _ = writeln!(m, "# The paper's comparison: min-sum, min-max and sum-max weightings (`takt bench paper`)\n");
     let _ = writeln!(
         m,
@@ -106,17 +110,28 @@ pub(crate) fn markdown(runs: &[Run], s: &Settings, command: &str, chart: &Path, 
         s.seed
     );
     m.push_str("Weightings of `α·Σ busy + β·max busy` (paper eq. (5)): min-sum α = 1, β = 0; min-max α = 0, β = 1; EQ α = β = 1; MM α = 1, β = 10; MS α = 10, β = 1.\n");
-    m.push_str("Cycle time = the largest busy time of a robot; total motion = the sum of all motion times (seconds).\n\n");
-    m.push_str("## Every run\n\n| cell | solver | weighting | α | β | cycle time | total motion | objective | via points | run time |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    m.push_str("Cycle time = the largest busy time of a robot; total motion = the sum of all motion times (seconds). ");
+    m.push_str("Robots apart = no two robots can come closer than the margin at any timing (`off`), or every such conflict lies in an interlock zone (`post`, `aware`).\n\n");
+    m.push_str(
+        "## Every run\n\n| cell | solver | weighting | α | β | cycle time | total motion | objective | via points | robots apart | run time |\n|---|---|---|---:|---:|---:|---:|---:|---:|---|---:|\n",
+    );
     for r in runs {
         let (f, name) = (r.formulation, r.solver.name());
         match &r.outcome {
             Ok(x) => {
-                let _ =
-                    writeln!(m, "| {} | {name} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {} | {:.1} |", r.cell, f.name, f.alpha, f.beta, x.cycle_time, x.total_motion, x.objective, x.vias, x.seconds);
+                let apart = match x.robots_apart {
+                    Some(true) => "yes",
+                    Some(false) => "no",
+                    None => "not checked",
+                };
+                let _ = writeln!(
+                    m,
+                    "| {} | {name} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {} | {apart} | {:.1} |",
+                    r.cell, f.name, f.alpha, f.beta, x.cycle_time, x.total_motion, x.objective, x.vias, x.seconds
+                );
             }
             Err(e) => {
-                let _ = writeln!(m, "| {} | {name} | {} | {} | {} | failed: {} | | | | |", r.cell, f.name, f.alpha, f.beta, e.replace('|', "/"));
+                let _ = writeln!(m, "| {} | {name} | {} | {} | {} | failed: {} | | | | | |", r.cell, f.name, f.alpha, f.beta, e.replace('|', "/"));
             }
         }
     }
@@ -154,7 +169,7 @@ mod tests {
     use super::*;
 
     fn run(cell: &str, f: usize, cycle_time: f64) -> Run {
-        let figures = Figures { cycle_time, total_motion: 2.0 * cycle_time, objective: 1.0, vias: 0, seconds: 0.1 };
+        let figures = Figures { cycle_time, total_motion: 2.0 * cycle_time, objective: 1.0, vias: 0, seconds: 0.1, robots_apart: None };
         Run { cell: cell.into(), solver: SolverKind::Takt, formulation: FORMULATIONS[f], outcome: Ok(figures) }
     }
 
