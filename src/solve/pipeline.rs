@@ -391,7 +391,10 @@ pub fn prepare(cell: &crate::cell::Cell) -> Result<Prepared, String> {
             let world = World::for_planning_alone(cell).map_err(|e| e.to_string())?;
             world.check_homes().map_err(|e| e.to_string())?;
             let problem = Problem::build_checked(cell, Some(&world)).map_err(|e| e.to_string())?;
-            let note = if cell.robots.len() > 1 { Some(format!("paths are not planned around the neighbours at home ({why})")) } else { None };
+            // A robot may stand at home for any time holding no zone (CONTRACT.md), so what
+            // reaches into its home volume can never be made safe by an interlock.
+            let note = (cell.robots.len() > 1)
+                .then(|| format!("paths are not planned around the neighbours at home ({why}); no interlock can make a path through a neighbour standing at home safe: move that home or the target"));
             Ok(Prepared { world, problem, note })
         }
     }
