@@ -62,8 +62,9 @@ impl World {
         let mut out = Vec::new();
         for a in 0..n {
             for b in a + 1..n {
-                if !self.robot_robot_valid(a, &poses[a], b, &poses[b]) {
-                    out.push((a, b, self.robot_robot_contacts(a, &poses[a], b, &poses[b])));
+                let contacts = self.robot_robot_contacts(a, &poses[a], b, &poses[b]);
+                if !contacts.is_empty() {
+                    out.push((a, b, contacts));
                 }
             }
         }
