@@ -443,3 +443,31 @@ fn the_uncoordinated_p4_solution_fails_robot_robot() {
     let other: Vec<&String> = report.errors.iter().filter(|e| !e.starts_with("robots R") && !geometry(e) && !e.contains("collision_free: true")).collect();
     assert!(other.is_empty(), "{other:#?}");
 }
+
+/// Zones acquired while others are held: two robots taking two zones in opposite
+/// orders can deadlock (each holds the one the other requests) and check says so,
+/// naming both; in one order for both they cannot.
+#[test]
+fn zones_taken_in_opposite_orders_while_holding_can_deadlock() {
+    let b = base();
+    let with_zones = |orders: [[&str; 2]; 2]| {
+        let mut sol = b.sol.clone();
+        sol["format"] = Value::from("takt-solution/2");
+        sol["interlocks"] = serde_json::json!([{ "zone": "Z1", "robots": ["R1", "R2"] }, { "zone": "Z2", "robots": ["R1", "R2"] }]);
+        for (r, order) in orders.iter().enumerate() {
+            let path = sol["robots"][r]["path"].as_array_mut().unwrap();
+            assert!(path.len() >= 3, "robot {r} has a target");
+            let last = path.len() - 1;
+            path[0]["acquire"] = serde_json::json!([order[0]]);
+            path[1]["acquire"] = serde_json::json!([order[1]]);
+            path[last]["release"] = serde_json::json!(["Z1", "Z2"]);
+        }
+        sol
+    };
+    let run = check(&b.cell, &with_zones([["Z1", "Z2"], ["Z2", "Z1"]]), false);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    let line = run.error_with(&["the zones can deadlock"]);
+    assert!(line.contains("R1 holds Z1") && line.contains("R2 holds Z2") && line.contains("requests Z2") && line.contains("requests Z1"), "{line}");
+    let run = check(&b.cell, &with_zones([["Z1", "Z2"], ["Z1", "Z2"]]), false);
+    assert!(run.errors().iter().all(|e| !e.contains("deadlock")), "one order for both cannot deadlock: {:?}", run.errors());
+}

@@ -1,7 +1,7 @@
 //! The full pipeline (steps 1–3) through the real binary: every solution `takt solve`
 //! writes passes `takt check`; a cell with the body between consecutive welds gets via
 //! points; a second solve of the unchanged cell loads its roadmaps from the cache; bad
-//! cells exit 2.
+//! cells exit 2; `takt coordinate` makes an uncoordinated solution pass.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -142,4 +142,40 @@ fn bench_prm_prints_the_contract_json() {
     }
     let bad = takt(&["bench", "prm", "assets/cells/p1.cell.json", "--robot", "R9", "--nodes", "10"], dir.path());
     assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn coordinate_turns_an_uncoordinated_solution_into_one_that_passes_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let cell = dir.path().join("shared2.cell.json");
+    assert!(takt(&["demo", "shared2", "--out", cell.to_str().unwrap()], &cache).status.success());
+    let (cell, off, post) = (cell.to_str().unwrap(), dir.path().join("off.json"), dir.path().join("post.json"));
+    let (off, post) = (off.to_str().unwrap(), post.to_str().unwrap());
+    let out = takt(&["solve", cell, "--iterations", "400", "--threads", "1", "--coordination", "off", "--out", off], &cache);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // The two robots reach into one area: uncoordinated, check finds them meeting.
+    let check = takt(&["check", cell, off], &cache);
+    assert_eq!(check.status.code(), Some(1), "{}", String::from_utf8_lossy(&check.stdout));
+    let out = takt(&["coordinate", cell, off, "--out", post], &cache);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("coordination post: "), "{}", String::from_utf8_lossy(&out.stdout));
+    let check = takt(&["check", cell, post, "--json"], &cache);
+    let v: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
+    assert_eq!(v["valid"], true, "{v}");
+    let (a, b) = (Solution::load(Path::new(off)).unwrap(), Solution::load(Path::new(post)).unwrap());
+    assert!(b.collision_free && !b.interlocks.is_empty());
+    assert!(b.cycle_time >= a.cycle_time - 1e-9, "waits only add time");
+    for (x, y) in a.robots.iter().zip(&b.robots) {
+        assert_eq!(x.path.len(), y.path.len());
+        // Paths unchanged (to the last digits of the degrees → radians → degrees trip).
+        assert!(x.path.iter().zip(&y.path).all(|(p, q)| p.joints.iter().zip(&q.joints).all(|(u, v)| (u - v).abs() < 1e-9)), "{}: path changed", x.name);
+    }
+    // The input is never the output; aware is a solve, not this stage.
+    let before = std::fs::read(off).unwrap();
+    assert_eq!(takt(&["coordinate", cell, off, "--out", off], &cache).status.code(), Some(2));
+    assert_eq!(std::fs::read(off).unwrap(), before);
+    let out = takt(&["coordinate", cell, off, "--out", post, "--mode", "aware"], &cache);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--mode"));
 }

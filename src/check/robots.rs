@@ -5,11 +5,12 @@
 //! # What is checked
 //!
 //! 1. **Zone order** (per robot, walking its path): a zone a robot acquires is one of
-//!    the `interlocks` and names the robot; a robot never acquires while it holds a zone
-//!    (hold and wait is what makes deadlocks possible; without it a robot that holds
-//!    zones never waits, so the zones cannot deadlock); it never acquires a zone twice
-//!    nor releases one it does not hold; every zone is released by the end of its path
-//!    (at the latest on arriving home).
+//!    the `interlocks` and names the robot; it never acquires a zone twice nor releases
+//!    one it does not hold; every zone is released by the end of its path (at the latest
+//!    on arriving home). Deadlock: a robot that acquires zones while it holds others adds
+//!    the edges *held → requested*; over all robots these edges must form no cycle (in a
+//!    deadlock each waiting robot holds a zone that the next waiting robot requests, so
+//!    the waits close such a cycle; without one no timing can deadlock).
 //! 2. **Nominal timeline**: arrival = previous departure + `time_from_prev`, departure =
 //!    arrival + process time + `wait`; no zone is held by two robots at once in it (1 ms
 //!    slack): the planned waits are the ones the interlocks need.
@@ -144,6 +145,7 @@ fn first_hit(world: &World, ra: usize, x: &Span, rb: usize, y: &Span, m: f64) ->
 pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<String> {
     let mut errors = Vec::new();
     let mut robots: Vec<Robot<'_>> = Vec::new();
+    let mut waits_for: Vec<HoldWait<'_>> = Vec::new();
     for rp in &sol.robots {
         let Some(index) = cell.robot_index(&rp.name) else { continue };
         if rp.path.is_empty() {
@@ -168,14 +170,10 @@ pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<Stri
             if p + 1 == path.len() {
                 break;
             }
-            if !point.acquire.is_empty() && !held.is_empty() {
-                errors.push(format!(
-                    "robot {}: {} acquires {} while holding {}: a robot that waits for a zone must hold none (hold and wait can deadlock)",
-                    rp.name,
-                    point_label(path, p),
-                    point.acquire.join(", "),
-                    held.join(", ")
-                ));
+            for q in &point.acquire {
+                for h in &held {
+                    waits_for.push(HoldWait { robot: &rp.name, at: point_label(path, p), held: h, requested: q });
+                }
             }
             for z in &point.acquire {
                 match sol.interlocks.iter().find(|i| &i.zone == z) {
@@ -235,6 +233,10 @@ pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<Stri
             t.1 = cycle;
         }
     }
+    if let Some(cycle) = hold_wait_cycle(&waits_for) {
+        let steps: Vec<String> = cycle.iter().map(|e| format!("{} holds {} at {} while it requests {}", e.robot, e.held, e.at, e.requested)).collect();
+        errors.push(format!("the zones can deadlock: {}", steps.join("; ")));
+    }
     check_nominal_zones(&robots, &mut errors);
     let m = world.safety_margin();
     for a in 0..robots.len() {
@@ -273,6 +275,47 @@ pub fn check_robot_pairs(cell: &Cell, sol: &Solution, world: &World) -> Vec<Stri
         }
     }
     errors
+}
+
+/// One acquisition while holding a zone: an edge *held → requested* of the deadlock
+/// graph.
+struct HoldWait<'a> {
+    robot: &'a str,
+    at: String,
+    held: &'a str,
+    requested: &'a str,
+}
+
+/// A cycle of hold → request edges, if any: zones with no incoming edge are peeled off
+/// until none is left; what stays has a cycle, walked from any of its zones.
+fn hold_wait_cycle<'e, 'a>(edges: &'e [HoldWait<'a>]) -> Option<Vec<&'e HoldWait<'a>>> {
+    let mut alive: Vec<&HoldWait<'_>> = edges.iter().collect();
+    loop {
+        let before = alive.len();
+        let heads: std::collections::HashSet<&str> = alive.iter().map(|e| e.requested).collect();
+        // An edge out of a zone nothing leads to cannot be on a cycle.
+        alive.retain(|e| heads.contains(e.held));
+        if alive.len() == before {
+            break;
+        }
+    }
+    let first = alive.first()?;
+    // Every zone left has an incoming edge from a zone left: walking backwards must
+    // repeat a zone. zones[i + 1] → zones[i] is walked[i].
+    let mut zones: Vec<&str> = vec![first.requested, first.held];
+    let mut walked: Vec<&HoldWait<'_>> = vec![first];
+    loop {
+        let last = zones[zones.len() - 1];
+        if let Some(k) = zones[..zones.len() - 1].iter().position(|z| *z == last) {
+            // zones[k] = last: the edges walked from k on close the cycle.
+            let mut cycle = walked[k..].to_vec();
+            cycle.reverse();
+            return Some(cycle);
+        }
+        let into = alive.iter().find(|e| e.requested == last)?;
+        walked.push(into);
+        zones.push(into.held);
+    }
 }
 
 /// No zone held by two robots at once on the nominal timeline.

@@ -9,6 +9,7 @@ mod bench_paper;
 mod bench_tsp;
 mod cell_cmd;
 mod check_cmd;
+mod coordinate_cmd;
 mod demo;
 mod export_cmd;
 mod fit_cmd;
@@ -194,6 +195,24 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Replaces a solution's interlock zones and planned waits (its paths unchanged):
+    /// the coordination stage alone.
+    Coordinate {
+        /// The cell file (*.cell.json).
+        cell: PathBuf,
+        /// The solution file (*.solution.json).
+        solution: PathBuf,
+        /// Write the coordinated solution here (not one of the inputs).
+        #[arg(long)]
+        out: PathBuf,
+        /// post (zones and waits) or off (none; conflicts reported only).
+        #[arg(long, default_value = "post")]
+        mode: String,
+        /// Also search the acquire points and grant priority (as `aware` does for the
+        /// plan it keeps).
+        #[arg(long)]
+        thorough: bool,
+    },
     /// Writes a built-in demo cell (`--list` lists them; p1..p4 are the paper's sizes).
     Demo {
         /// Demo name (p1, p2, p3, p4, panel245, shared2).
@@ -376,6 +395,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             solve_cmd::run(solve_cmd::SolveArgs { cell, out, alpha, beta, seconds, seed, iterations, solver, no_plan, json, threads, coordination })
         }
         Command::Check { cell, solution, json } => check_cmd::check(&cell, &solution, json),
+        Command::Coordinate { cell, solution, out, mode, thorough } => coordinate_cmd::run(&cell, &solution, &out, &mode, thorough),
         Command::Demo { name, list, out } => demo::demo(name.as_deref(), list, out.as_deref()),
         Command::Render { cell, solution, prm, out, size, view, json, at } => {
             render_cmd::render(&render_cmd::RenderArgs { cell: &cell, solution: solution.as_deref(), prm: prm.as_deref(), out: &out, size: &size, view: &view, json, at })

@@ -27,7 +27,7 @@
 //! KUKA's axes as they are.
 
 pub mod abb_rapid;
-mod check;
+pub(crate) mod check;
 pub mod controller;
 pub mod csv;
 pub mod fanuc_config;

@@ -12,14 +12,17 @@
 //!    (segments and standing points) that the sound swept query
 //!    [`World::segments_conflict`] cannot prove clear at the cell's safety margin.
 //! 2. **Zones** (`zones.rs`): every conflicting pair lies inside one common zone of the
-//!    two robots (one zone per blob of the pair's coordination diagram). A conflict with a robot
-//!    standing at **home** cannot be put in a zone (a robot at home holds none): it is
-//!    reported as unresolved, and the solution is then not `collision_free`.
-//! 3. **A robot never acquires a zone while it holds one**: the overlapping zone
-//!    stretches of a robot form a group whose zones are acquired together (one atomic
-//!    `acquire` list) at the group's first point; each is released at the end of its own
-//!    stretch. A waiting robot holds nothing, so the robots that hold zones never wait
-//!    and always reach their releases: no deadlock, for any timing.
+//!    two robots (one zone per blob of the pair's coordination diagram, a sparse blob cut
+//!    into denser parts). A conflict with a robot standing at **home** cannot be put in a
+//!    zone (a robot at home holds none): it is reported as unresolved, and the solution
+//!    is then not `collision_free`.
+//! 3. **The hold → request graph is acyclic**: a robot acquires each zone at the start
+//!    of its stretch, also while it holds others, which adds the edges *held zone →
+//!    requested zone*; where these edges over all robots would close a cycle, the
+//!    requested zone is acquired together with the held one instead (one atomic
+//!    `acquire` list). Without a cycle no timing can deadlock: in a deadlock each waiting
+//!    robot holds a zone the next waiting robot requests, and following the waits
+//!    closes a cycle of such edges.
 //! 4. **Waits** (`timeline.rs`): the nominal timeline (all robots start at t = 0 at home,
 //!    motion times from the file, process times from the cell, zones granted in order of
 //!    request time, ties by robot index) gives each point's `wait`; busy = motion +
@@ -28,6 +31,7 @@
 //!    request times that gives the best objective (the cell controller must then grant
 //!    ties in that order; any other order is still safe, only slower).
 
+pub mod choose;
 pub mod conflicts;
 pub mod search;
 pub mod timeline;
@@ -36,6 +40,7 @@ pub mod zones;
 use crate::cell::Cell;
 use crate::collide::World;
 use crate::solution::{Interlock, PathPoint, PointKind, Solution};
+pub use choose::Effort;
 pub use conflicts::ConflictMemo;
 use conflicts::PathView;
 
@@ -123,13 +128,16 @@ fn element_label(name: &str, path: &[PathPoint], e: usize) -> String {
 /// recomputed; `collision_free` stays true only when no conflict is left unresolved
 /// (`off`: when no conflict exists at all). `Err` when the solution's robots are not
 /// the cell's or the zone order deadlocks (neither happens for a solution of the cell).
+/// `aware` chooses acquire points and priority with [`Effort::Thorough`], `post` with
+/// [`Effort::Quick`] (see [`choose`]).
 pub fn coordinate(cell: &Cell, world: &World, solution: &mut Solution, mode: Coordination) -> Result<CoordReport, String> {
-    coordinate_memo(cell, world, solution, mode, None)
+    let effort = if mode == Coordination::Aware { Effort::Thorough } else { Effort::Quick };
+    coordinate_memo(cell, world, solution, mode, None, effort)
 }
 
 /// [`coordinate`] with the swept queries answered from `memo` where it has them (see
-/// [`ConflictMemo`]).
-pub fn coordinate_memo(cell: &Cell, world: &World, solution: &mut Solution, mode: Coordination, memo: Option<&ConflictMemo>) -> Result<CoordReport, String> {
+/// [`ConflictMemo`]) and the given effort of the schedule choice.
+pub fn coordinate_memo(cell: &Cell, world: &World, solution: &mut Solution, mode: Coordination, memo: Option<&ConflictMemo>, effort: Effort) -> Result<CoordReport, String> {
     let started = std::time::Instant::now();
     let mut report = CoordReport::default();
     let index: Vec<usize> = solution.robots.iter().map(|r| cell.robot_index(&r.name).ok_or_else(|| format!("robot {} is not in cell {}", r.name, cell.name))).collect::<Result<_, _>>()?;
@@ -158,10 +166,10 @@ pub fn coordinate_memo(cell: &Cell, world: &World, solution: &mut Solution, mode
             report.pairs_in_conflict += 1;
             // Zones are in the solution's robot indices.
             zones.extend(zones::pair_zones(a, b, &found, &homes[a], &homes[b], &mut unresolved));
+
             report.pair_conflicts.push(([a, b], found));
         }
     }
-    let n = solution.robots.len();
     if mode == Coordination::Off {
         solution.collision_free &= report.conflicts == 0;
         refresh_figures(cell, solution);
@@ -180,45 +188,27 @@ pub fn coordinate_memo(cell: &Cell, world: &World, solution: &mut Solution, mode
         report.unresolved.push(line);
     }
     let names: Vec<String> = (0..zones.len()).map(|k| format!("Z{}", k + 1)).collect();
+    let timing = choose::Timing {
+        time_from_prev: solution.robots.iter().map(|rp| rp.path.iter().map(|p| p.time_from_prev).collect()).collect(),
+        process: solution.robots.iter().map(|rp| rp.path.iter().map(|p| process_time(cell, p)).collect()).collect(),
+    };
+    let weights = crate::solve::Weights { alpha: solution.alpha, beta: solution.beta };
+    let ranks = candidate_ranks(&timing, mode);
+    let chosen = choose::choose(&zones, &timing, weights, &ranks, effort).map_err(|d| {
+        let who: Vec<String> = d.waiting.iter().map(|&(r, p)| format!("{} at path[{p}]", solution.robots[r].name)).collect();
+        format!("the zone order deadlocks: {} wait for each other", who.join(", "))
+    })?;
     let points: Vec<usize> = solution.robots.iter().map(|r| r.path.len()).collect();
-    let plan = zones::schedule(&zones, &points);
+    let plan = chosen.holds.schedule(&points);
+    let tl = chosen.timeline;
     for (r, rp) in solution.robots.iter_mut().enumerate() {
-        for (p, (acq, rel)) in rp.path.iter_mut().zip(&plan[r]) {
+        for ((p, (acq, rel)), &w) in rp.path.iter_mut().zip(&plan[r]).zip(&tl.waits[r]) {
             p.acquire = acq.iter().map(|&z| names[z].clone()).collect();
             p.release = rel.iter().map(|&z| names[z].clone()).collect();
-        }
-    }
-    solution.interlocks = zones.iter().zip(&names).map(|(z, name)| Interlock { zone: name.clone(), robots: z.robots.iter().map(|&r| solution.robots[r].name.clone()).collect() }).collect();
-    let tracks: Vec<timeline::Track> = (0..n)
-        .map(|r| {
-            let rp = &solution.robots[r];
-            timeline::Track {
-                time_from_prev: rp.path.iter().map(|p| p.time_from_prev).collect(),
-                process: rp.path.iter().map(|p| process_time(cell, p)).collect(),
-                acquire: plan[r].iter().map(|x| x.0.clone()).collect(),
-                release: plan[r].iter().map(|x| x.1.clone()).collect(),
-            }
-        })
-        .collect();
-    let weights = crate::solve::Weights { alpha: solution.alpha, beta: solution.beta };
-    let score = |tl: &timeline::Timeline| weights.objective(tl.finish.iter().sum(), tl.finish.iter().copied().fold(0.0, f64::max));
-    let mut best: Option<(f64, timeline::Timeline)> = None;
-    for rank in candidate_ranks(&tracks, mode) {
-        let tl = timeline::simulate(&tracks, zones.len(), &rank).map_err(|d| {
-            let who: Vec<String> = d.waiting.iter().map(|&(r, p)| format!("{} at path[{p}]", solution.robots[r].name)).collect();
-            format!("the zone order deadlocks: {} wait for each other", who.join(", "))
-        })?;
-        let f = score(&tl);
-        if best.as_ref().is_none_or(|(b, _)| f < *b - 1e-12) {
-            best = Some((f, tl));
-        }
-    }
-    let Some((_, tl)) = best else { return Err("no timeline simulated".into()) };
-    for (rp, w) in solution.robots.iter_mut().zip(&tl.waits) {
-        for (p, &w) in rp.path.iter_mut().zip(w) {
             p.wait = w;
         }
     }
+    solution.interlocks = zones.iter().zip(&names).map(|(z, name)| Interlock { zone: name.clone(), robots: z.robots.iter().map(|&r| solution.robots[r].name.clone()).collect() }).collect();
     report.zones = zones.len();
     report.total_wait = tl.waits.iter().flatten().sum();
     solution.collision_free &= report.unresolved.is_empty();
@@ -234,15 +224,15 @@ pub const AWARE_RANDOM_RANKS: usize = 32;
 /// `post` only the robot order; `aware` also the robots by descending work (motion +
 /// process: the longest robot first) and [`AWARE_RANDOM_RANKS`] fixed-seed random
 /// orders.
-fn candidate_ranks(tracks: &[timeline::Track], mode: Coordination) -> Vec<Vec<usize>> {
+fn candidate_ranks(timing: &choose::Timing, mode: Coordination) -> Vec<Vec<usize>> {
     use rand::seq::SliceRandom;
     use rand::SeedableRng;
-    let n = tracks.len();
+    let n = timing.process.len();
     let mut out = vec![(0..n).collect::<Vec<usize>>()];
     if mode != Coordination::Aware || n < 2 {
         return out;
     }
-    let work: Vec<f64> = tracks.iter().map(|t| t.time_from_prev.iter().skip(1).sum::<f64>() + t.process.iter().sum::<f64>()).collect();
+    let work: Vec<f64> = timing.time_from_prev.iter().zip(&timing.process).map(|(m, p)| m.iter().skip(1).sum::<f64>() + p.iter().sum::<f64>()).collect();
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| work[b].total_cmp(&work[a]).then(a.cmp(&b)));
     let mut rank = vec![0; n];

@@ -20,7 +20,7 @@
 //! queried. Every solution it returns is coordinated by [`coordinate_memo`], so it
 //! keeps the safety and deadlock rules of the module docs.
 
-use super::{coordinate_memo, ConflictMemo, CoordReport, Coordination};
+use super::{coordinate_memo, ConflictMemo, CoordReport, Coordination, Effort};
 use crate::cell::Cell;
 use crate::collide::World;
 use crate::solution::{PointKind, Solution};
@@ -111,7 +111,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     let memo = ConflictMemo::new();
     let evaluate = |problem: &Problem, outcome: &PipelineResult| -> Result<(Solution, CoordReport), String> {
         let mut s = (input.build)(problem, outcome);
-        let r = coordinate_memo(input.cell, input.world, &mut s, Coordination::Aware, Some(&memo))?;
+        let r = coordinate_memo(input.cell, input.world, &mut s, Coordination::Aware, Some(&memo), Effort::Quick)?;
         Ok((s, r))
     };
     let (solution, report) = evaluate(problem, &outcome)?;
@@ -198,6 +198,14 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
                 best.outcome.edges.entry(k).or_insert(e);
             }
         }
+    }
+    // The kept plan's acquire points and priority chosen with the thorough effort
+    // (its paths stay; every query is in the memo).
+    let mut polished = best.solution.clone();
+    let report = coordinate_memo(input.cell, input.world, &mut polished, Coordination::Aware, Some(&memo), Effort::Thorough)?;
+    if polished.objective < best.solution.objective {
+        best.solution = polished;
+        best.report = report;
     }
     best.search = search;
     Ok(best)

@@ -1,5 +1,5 @@
 use super::timeline::{simulate, Track};
-use super::zones::{schedule, Interval, Zone};
+use super::zones::{schedule, AcquireRule, Holds, Interval, Zone};
 use super::*;
 use crate::geom::{joints_from_deg, Joints};
 use crate::motion::MotionModel;
@@ -45,9 +45,12 @@ pub(crate) fn solution_of(cell: &Cell, paths: &[Vec<Joints>]) -> Solution {
     s
 }
 
-/// Walks each robot's acquire/release lists: `Err` on an acquire while holding (hold
-/// and wait), a zone held at the end, or a release of a zone not held.
-pub(crate) fn hold_and_wait(plan: &[Vec<(Vec<usize>, Vec<usize>)>]) -> Result<(), String> {
+/// Walks each robot's acquire/release lists: `Err` on a release of a zone not held, a
+/// zone acquired twice, a zone held at the end, or a cycle of hold → request edges (a
+/// zone held while another is requested), found by peeling zones with no incoming
+/// edge (Kahn), independent of `zones::find_cycle`.
+pub(crate) fn deadlock_free(plan: &[Vec<(Vec<usize>, Vec<usize>)>], zones: usize) -> Result<(), String> {
+    let mut edges: Vec<(usize, usize)> = Vec::new();
     for (r, points) in plan.iter().enumerate() {
         let mut held: Vec<usize> = Vec::new();
         for (p, (acq, rel)) in points.iter().enumerate() {
@@ -55,14 +58,37 @@ pub(crate) fn hold_and_wait(plan: &[Vec<(Vec<usize>, Vec<usize>)>]) -> Result<()
                 let Some(k) = held.iter().position(|h| h == z) else { return Err(format!("robot {r} releases {z} at {p} without holding it")) };
                 held.swap_remove(k);
             }
-            if !acq.is_empty() && !held.is_empty() {
-                return Err(format!("robot {r} acquires {acq:?} at {p} while holding {held:?}"));
+            for &q in acq {
+                if held.contains(&q) {
+                    return Err(format!("robot {r} acquires {q} at {p} a second time"));
+                }
+                edges.extend(held.iter().map(|&h| (h, q)));
             }
             held.extend(acq);
         }
         if !held.is_empty() {
             return Err(format!("robot {r} ends holding {held:?}"));
         }
+    }
+    let mut indegree = vec![0usize; zones];
+    for &(_, q) in &edges {
+        indegree[q] += 1;
+    }
+    let mut free: Vec<usize> = (0..zones).filter(|&z| indegree[z] == 0).collect();
+    let mut peeled = 0;
+    while let Some(z) = free.pop() {
+        peeled += 1;
+        for &(h, q) in &edges {
+            if h == z {
+                indegree[q] -= 1;
+                if indegree[q] == 0 {
+                    free.push(q);
+                }
+            }
+        }
+    }
+    if peeled < zones {
+        return Err(format!("the hold → request edges {edges:?} have a cycle"));
     }
     Ok(())
 }
@@ -73,7 +99,7 @@ fn random_interval(rng: &mut rand::rngs::StdRng, n: usize) -> Interval {
 }
 
 #[test]
-fn random_zone_layouts_never_hold_and_wait_nor_deadlock() {
+fn random_zone_layouts_never_deadlock_at_any_timing() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
     for round in 0..300 {
         let robots = rng.random_range(2..5);
@@ -85,8 +111,24 @@ fn random_zone_layouts_never_hold_and_wait_nor_deadlock() {
                 Zone { robots: [a, b], stretch: [random_interval(&mut rng, points[a]), random_interval(&mut rng, points[b])] }
             })
             .collect();
-        let plan = schedule(&zones, &points);
-        hold_and_wait(&plan).unwrap_or_else(|e| panic!("round {round}: {e}"));
+        let rule = if round % 2 == 0 { AcquireRule::Ordered } else { AcquireRule::Grouped };
+        let mut holds = Holds::new(&zones, &points, rule);
+        if round % 3 == 0 {
+            // Acquisitions moved earlier at random (as the thorough choice does), kept
+            // where the graph stays acyclic.
+            for r in 0..holds.robots.len() {
+                for i in 0..holds.robots[r].len() {
+                    let mut cand = holds.clone();
+                    cand.robots[r][i].acquire = rng.random_range(0..=cand.robots[r][i].start);
+                    if cand.is_acyclic() {
+                        holds = cand;
+                    }
+                }
+            }
+        }
+        let plan = holds.schedule(&points);
+        assert_eq!(plan, if rule == AcquireRule::Ordered && round % 3 != 0 { schedule(&zones, &points) } else { plan.clone() });
+        deadlock_free(&plan, zones.len()).unwrap_or_else(|e| panic!("round {round}: {e}"));
         // Every zone stretch is covered by what its robots hold.
         for (z, zone) in zones.iter().enumerate() {
             for k in 0..2 {
@@ -96,35 +138,40 @@ fn random_zone_layouts_never_hold_and_wait_nor_deadlock() {
                 assert!(acquired_at.is_some() && plan[r][e].1.contains(&z), "round {round}: zone {z} on robot {r} not held over {s}..{e}");
             }
         }
-        // Random durations: the nominal timeline never gets stuck.
-        let tracks: Vec<Track> = (0..robots)
-            .map(|r| Track {
-                time_from_prev: (0..points[r]).map(|_| rng.random_range(0.0..1.0)).collect(),
-                process: (0..points[r]).map(|_| if rng.random_range(0..3) == 0 { rng.random_range(0.0..0.5) } else { 0.0 }).collect(),
-                acquire: plan[r].iter().map(|x| x.0.clone()).collect(),
-                release: plan[r].iter().map(|x| x.1.clone()).collect(),
-            })
-            .collect();
-        let tl = simulate(&tracks, zones.len(), &[]).unwrap_or_else(|d| panic!("round {round}: deadlock {d:?}"));
-        // Zone holds never overlap in time.
-        for (z, zone) in zones.iter().enumerate() {
-            let held = |r: usize| {
-                let from = (0..points[r]).find(|&p| plan[r][p].0.contains(&z)).expect("acquired");
-                let to = (0..points[r]).find(|&p| plan[r][p].1.contains(&z)).expect("released");
-                let leave = tl.arrive[r][from] + tracks[r].process[from] + tl.waits[r][from];
-                (leave, tl.arrive[r][to])
-            };
-            let (a, b) = (held(zone.robots[0]), held(zone.robots[1]));
-            assert!(a.1 <= b.0 + 1e-9 || b.1 <= a.0 + 1e-9, "round {round}: zone {z} held by both: {a:?} {b:?}");
+        // Random durations (any timing): the timeline never gets stuck and no zone is
+        // held by two robots at once.
+        for _ in 0..20 {
+            let tracks: Vec<Track> = (0..robots)
+                .map(|r| Track {
+                    time_from_prev: (0..points[r]).map(|_| rng.random_range(0.0..1.0)).collect(),
+                    process: (0..points[r]).map(|_| if rng.random_range(0..3) == 0 { rng.random_range(0.0..0.5) } else { 0.0 }).collect(),
+                    acquire: plan[r].iter().map(|x| x.0.clone()).collect(),
+                    release: plan[r].iter().map(|x| x.1.clone()).collect(),
+                })
+                .collect();
+            let tl = simulate(&tracks, zones.len(), &[]).unwrap_or_else(|d| panic!("round {round}: deadlock {d:?}"));
+            for (z, zone) in zones.iter().enumerate() {
+                let held = |r: usize| {
+                    let from = (0..points[r]).find(|&p| plan[r][p].0.contains(&z)).expect("acquired");
+                    let to = (0..points[r]).find(|&p| plan[r][p].1.contains(&z)).expect("released");
+                    let leave = tl.arrive[r][from] + tracks[r].process[from] + tl.waits[r][from];
+                    (leave, tl.arrive[r][to])
+                };
+                let (a, b) = (held(zone.robots[0]), held(zone.robots[1]));
+                assert!(a.1 <= b.0 + 1e-9 || b.1 <= a.0 + 1e-9, "round {round}: zone {z} held by both: {a:?} {b:?}");
+            }
         }
     }
 }
 
 #[test]
-fn hold_and_wait_is_rejected_and_deadlocks() {
+fn a_cycle_of_hold_and_wait_is_rejected_and_deadlocks() {
     // Robot 0 holds zone 0 and then asks for zone 1; robot 1 the other way round.
     let plan = vec![vec![(vec![0], vec![]), (vec![1], vec![]), (vec![], vec![0, 1])], vec![(vec![1], vec![]), (vec![0], vec![]), (vec![], vec![0, 1])]];
-    assert!(hold_and_wait(&plan).is_err());
+    assert!(deadlock_free(&plan, 2).unwrap_err().contains("cycle"));
+    // Both in the same order: holding while waiting, but no cycle.
+    let ordered = vec![plan[0].clone(), plan[0].clone()];
+    assert_eq!(deadlock_free(&ordered, 2), Ok(()));
     let tracks: Vec<Track> = plan
         .iter()
         .map(|p| Track { time_from_prev: vec![0.0, 1.0, 1.0], process: vec![0.0; 3], acquire: p.iter().map(|x| x.0.clone()).collect(), release: p.iter().map(|x| x.1.clone()).collect() })
