@@ -118,13 +118,13 @@ fn components(cells: &[[Interval; 2]]) -> Vec<Vec<[Interval; 2]>> {
     }
     let mut out: Vec<Vec<[Interval; 2]>> = Vec::new();
     let mut slot: Vec<Option<usize>> = vec![None; cells.len()];
-    for i in 0..cells.len() {
+    for (i, &cell) in cells.iter().enumerate() {
         let r = root(&mut parent, i);
         let k = *slot[r].get_or_insert_with(|| {
             out.push(Vec::new());
             out.len() - 1
         });
-        out[k].push(cells[i]);
+        out[k].push(cell);
     }
     out
 }
@@ -350,7 +350,8 @@ pub fn find_cycle<L: Copy>(n: usize, out: impl Fn(usize) -> Vec<(usize, L)>) -> 
             continue;
         }
         // Stack of (node, its out-edges, next edge index, label of the edge into it).
-        let mut stack: Vec<(usize, Vec<(usize, L)>, usize, Option<L>)> = vec![(start, out(start), 0, None)];
+        type Frame<L> = (usize, Vec<(usize, L)>, usize, Option<L>);
+        let mut stack: Vec<Frame<L>> = vec![(start, out(start), 0, None)];
         state[start] = 1;
         while let Some(top) = stack.last_mut() {
             if top.2 == top.1.len() {
