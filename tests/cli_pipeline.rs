@@ -171,6 +171,15 @@ fn coordinate_turns_an_uncoordinated_solution_into_one_that_passes_check() {
         // Paths unchanged (to the last digits of the degrees → radians → degrees trip).
         assert!(x.path.iter().zip(&y.path).all(|(p, q)| p.joints.iter().zip(&q.joints).all(|(u, v)| (u - v).abs() < 1e-9)), "{}: path changed", x.name);
     }
+    // The thorough choice (aware's priorities and acquire points) is as safe and no
+    // slower.
+    let thorough = dir.path().join("thorough.json");
+    let thorough = thorough.to_str().unwrap();
+    assert!(takt(&["coordinate", cell, off, "--out", thorough, "--thorough"], &cache).status.success());
+    let check = takt(&["check", cell, thorough, "--json"], &cache);
+    let v: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
+    assert_eq!(v["valid"], true, "{v}");
+    assert!(Solution::load(Path::new(thorough)).unwrap().objective <= b.objective + 1e-9);
     // The input is never the output; aware is a solve, not this stage.
     let before = std::fs::read(off).unwrap();
     assert_eq!(takt(&["coordinate", cell, off, "--out", off], &cache).status.code(), Some(2));

@@ -49,8 +49,9 @@ pub fn run(cell_path: &Path, sol_path: &Path, out_path: &Path, mode: &str, thoro
     sol.collision_free = blocked.is_empty();
     // Busy time without the old waits: motion and process only.
     let cycle_alone = sol.robots.iter().map(|r| r.busy_time - r.path.iter().map(|p| p.wait).sum::<f64>()).fold(0.0, f64::max);
-    let effort = if thorough { Effort::Thorough } else { Effort::Quick };
-    let report = coordinate_memo(&cell, &world, &mut sol, mode, None, effort).map_err(|e| CliError::failed(format!("{}: {e}", sol_path.display())))?;
+    // Thorough: the priorities and acquire points `aware` tries for the plan it keeps.
+    let (stage, effort) = if thorough && mode == Coordination::Post { (Coordination::Aware, Effort::Thorough) } else { (mode, Effort::Quick) };
+    let report = coordinate_memo(&cell, &world, &mut sol, stage, None, effort).map_err(|e| CliError::failed(format!("{}: {e}", sol_path.display())))?;
     sol.save(out_path).map_err(|e| CliError::failed(e.to_string()))?;
     out(&format!(
         "coordination {}: {} conflicting stretch pairs between {} robot pairs, {} zones, total wait {:.3} s, cycle {cycle_alone:.3} s alone → {:.3} s ({:.2} s)",
