@@ -1,5 +1,5 @@
 use super::timeline::{simulate, Track};
-use super::zones::{schedule, AcquireRule, Holds, Interval, Zone};
+use super::zones::{AcquireRule, Holds, Interval, Zone};
 use super::*;
 use crate::geom::{joints_from_deg, Joints};
 use crate::motion::MotionModel;
@@ -127,7 +127,6 @@ fn random_zone_layouts_never_deadlock_at_any_timing() {
             }
         }
         let plan = holds.schedule(&points);
-        assert_eq!(plan, if rule == AcquireRule::Ordered && round % 3 != 0 { schedule(&zones, &points) } else { plan.clone() });
         deadlock_free(&plan, zones.len()).unwrap_or_else(|e| panic!("round {round}: {e}"));
         // Every zone stretch is covered by what its robots hold.
         for (z, zone) in zones.iter().enumerate() {

@@ -303,11 +303,6 @@ impl Holds {
     }
 }
 
-/// [`Holds::new`] under [`AcquireRule::Ordered`] as acquire and release lists.
-pub fn schedule(zones: &[Zone], points: &[usize]) -> Schedule {
-    Holds::new(zones, points, AcquireRule::Ordered).schedule(points)
-}
-
 /// The hold → request edges of `holds` (robot, held zone, requested zone, how many
 /// points early the requested zone would be held if merged), from every acquisition
 /// that happens while zones are held.
@@ -435,7 +430,7 @@ mod tests {
         // other robot holds one while waiting for the other, so it acquires each at its
         // own point.
         let zones = vec![Zone { robots: [0, 1], stretch: [(1, 3), (2, 4)] }, Zone { robots: [0, 2], stretch: [(2, 5), (1, 2)] }, Zone { robots: [0, 2], stretch: [(5, 6), (3, 4)] }];
-        let s = schedule(&zones, &[8, 6, 6]);
+        let s = Holds::new(&zones, &[8, 6, 6], AcquireRule::Ordered).schedule(&[8, 6, 6]);
         assert_eq!(s[0][1].0, vec![0]);
         assert_eq!(s[0][2].0, vec![1]);
         assert_eq!(s[0][3].1, vec![0]);
@@ -447,7 +442,7 @@ mod tests {
         // hold 0 while waiting for 1, robot 1 hold 1 while waiting for 0. The cheaper
         // edge (robot 0: one point early) is merged: robot 0 takes both at once.
         let zones = vec![Zone { robots: [0, 1], stretch: [(1, 4), (3, 6)] }, Zone { robots: [0, 1], stretch: [(2, 5), (1, 4)] }];
-        let s = schedule(&zones, &[7, 7]);
+        let s = Holds::new(&zones, &[7, 7], AcquireRule::Ordered).schedule(&[7, 7]);
         assert_eq!(s[0][1].0, vec![0, 1]);
         assert!(s[0][2].0.is_empty());
         assert_eq!(s[1][1].0, vec![1]);
