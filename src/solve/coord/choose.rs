@@ -133,13 +133,11 @@ pub fn choose(zones: &[Zone], timing: &Timing, weights: Weights, ranks: &[Vec<us
     }
     // The priority again for the holds found.
     let holds = best.holds.clone();
+    let mut best = Some(best);
     for rank in ranks {
-        let (f, tl) = judge.run(&holds, rank)?;
-        if f < best.objective - 1e-12 {
-            best = Choice { holds: holds.clone(), rank: rank.clone(), timeline: tl, objective: f };
-        }
+        consider(&holds, rank, &mut best)?;
     }
-    Ok(best)
+    best.ok_or(Deadlock { waiting: Vec::new() })
 }
 
 #[cfg(test)]

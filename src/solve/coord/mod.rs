@@ -166,7 +166,6 @@ pub fn coordinate_memo(cell: &Cell, world: &World, solution: &mut Solution, mode
             report.pairs_in_conflict += 1;
             // Zones are in the solution's robot indices.
             zones.extend(zones::pair_zones(a, b, &found, &homes[a], &homes[b], &mut unresolved));
-
             report.pair_conflicts.push(([a, b], found));
         }
     }
