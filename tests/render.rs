@@ -21,7 +21,16 @@ const SOLUTION: &str = "tests/fixtures/render/p1.solution.json";
 const SIZE: [u32; 2] = [480, 270];
 
 fn headless() -> Option<Headless> {
-    match Headless::new() {
+    opened(Headless::new())
+}
+
+/// A device that renders without MSAA, as films do.
+fn headless_one_sample() -> Option<Headless> {
+    opened(Headless::with_samples(1))
+}
+
+fn opened(device: Result<Headless, takt::render::headless::RenderError>) -> Option<Headless> {
+    match device {
         Ok(h) => Some(h),
         Err(e) if std::env::var_os("CI").is_some() => panic!("CI needs a graphics adapter for the snapshot tests: {e}"),
         Err(e) => {
@@ -265,4 +274,66 @@ fn a_device_error_is_reported_by_the_next_render_not_a_panic() {
     let err = gpu.render(&scene, &cam, SIZE).expect_err("the device error is reported");
     assert!(err.to_string().contains("failed while rendering"), "{err}");
     assert!(gpu.render(&scene, &cam, SIZE).is_ok(), "the error is reported once");
+}
+
+/// Frames submitted ahead ([`Headless::submit`], two in flight) come back in order as
+/// the same images as one-at-a-time renders; a frame overtaken by two later submissions
+/// is an error from `finish`, not a wrong image.
+#[test]
+fn frames_submitted_ahead_read_back_as_rendered_and_an_overtaken_one_is_refused() {
+    let Some(mut gpu) = headless_one_sample() else { return };
+    let (cell, sol) = load();
+    let mut poses: Vec<_> = cell.robots.iter().map(|r| r.home).collect();
+    let input = SceneInput { solution: Some(&sol), ..SceneInput::new(&cell) };
+    let (still, cam) = camera(ViewPreset::Iso, &input);
+    poses[0][0] += 0.5;
+    let moved = build_scene(&SceneInput { poses: Some(&poses), ..input });
+    let (want_still, want_moved) = (gpu.render(&still, &cam, SIZE).unwrap(), gpu.render(&moved, &cam, SIZE).unwrap());
+    assert!(differing_share(&want_still, &want_moved, 8) > 0.001, "the two scenes differ");
+    let a = gpu.submit(&still, &cam, SIZE).unwrap();
+    let b = gpu.submit(&moved, &cam, SIZE).unwrap();
+    let got_a = gpu.finish(a, Vec::new()).unwrap();
+    let got_b = gpu.finish(b, got_a.clone().into_raw()).unwrap();
+    assert_eq!(got_a, want_still);
+    assert_eq!(got_b, want_moved);
+    // A third submission reuses the first frame's slot.
+    let a = gpu.submit(&still, &cam, SIZE).unwrap();
+    let b = gpu.submit(&moved, &cam, SIZE).unwrap();
+    let c = gpu.submit(&still, &cam, SIZE).unwrap();
+    assert!(gpu.finish(a, Vec::new()).is_err(), "overtaken");
+    assert_eq!(gpu.finish(b, Vec::new()).unwrap(), want_moved);
+    assert_eq!(gpu.finish(c, Vec::new()).unwrap(), want_still);
+}
+
+/// Frames drawn over a backdrop of the floor (rendered once, colour and depth copied in)
+/// are the frames drawn with the floor in them: the floor hides what is below it and
+/// shows around what stands on it. Another camera does not use the backdrop.
+#[test]
+fn a_floor_backdrop_gives_the_same_frame_as_drawing_the_floor() {
+    let Some(mut gpu) = headless_one_sample() else { return };
+    let (cell, sol) = load();
+    let whole = SceneInput { solution: Some(&sol), ..SceneInput::new(&cell) };
+    let (_, cam) = camera(ViewPreset::Iso, &whole);
+    let bounds = build_scene(&whole).bounds();
+    let mut with_floor = build_scene(&SceneInput { layers: takt::render::Layers { grid: false, ..Default::default() }, ..whole });
+    let without_floor = with_floor.clone();
+    takt::render::add_floor(&mut with_floor, bounds);
+    let want = gpu.render(&with_floor, &cam, SIZE).unwrap();
+    let used = gpu.set_backdrop(&takt::render::floor_scene(bounds), &cam, SIZE).unwrap();
+    assert_eq!(used, gpu.adapter.backend != wgpu::Backend::Gl);
+    if !used {
+        return;
+    }
+    assert!(gpu.has_backdrop(&cam, SIZE));
+    let got = gpu.render(&without_floor, &cam, SIZE).unwrap();
+    // Only the order of the grid lines and the tours differs (blended edges).
+    assert!(differing_share(&got, &want, 24) < 0.002, "{:.3} % differ", 100.0 * differing_share(&got, &want, 24));
+    let turned = OrbitCamera { yaw: cam.yaw + 0.3, ..cam };
+    let bare = gpu.render(&without_floor, &turned, SIZE).unwrap();
+    gpu.clear_backdrop();
+    assert!(!gpu.has_backdrop(&cam, SIZE));
+    assert_eq!(bare, gpu.render(&without_floor, &turned, SIZE).unwrap(), "another camera starts from a cleared target");
+    // Without the backdrop the floor is missing from a frame that leaves it out.
+    let floorless = gpu.render(&without_floor, &cam, SIZE).unwrap();
+    assert!(differing_share(&floorless, &want, 2) > 0.1, "{:.3} % differ", 100.0 * differing_share(&floorless, &want, 2));
 }

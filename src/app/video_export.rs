@@ -18,7 +18,7 @@ pub struct VideoExport {
     done: Arc<AtomicUsize>,
     total: Arc<AtomicUsize>,
     cancel: Arc<AtomicBool>,
-    job: Option<JoinHandle<Result<Option<usize>, String>>>,
+    job: Option<JoinHandle<Result<Option<crate::record::Recorded>, String>>>,
 }
 
 impl VideoExport {
@@ -56,7 +56,7 @@ impl VideoExport {
             Some(Err(_)) => Err("the video export stopped unexpectedly".to_string()),
             Some(Ok(Err(e))) => Err(format!("video not saved: {e}")),
             Some(Ok(Ok(None))) => Err("video export cancelled (no file written)".to_string()),
-            Some(Ok(Ok(Some(bytes)))) => Ok(format!("exported the video to {} ({:.1} MB)", self.path.display(), bytes as f64 / 1e6)),
+            Some(Ok(Ok(Some(done)))) => Ok(format!("exported the video to {} ({:.1} MB)", self.path.display(), done.bytes as f64 / 1e6)),
         };
         Some(outcome)
     }

@@ -381,6 +381,7 @@ impl Viewport {
             layers: st.layers,
             progress: input.progress,
             contacts: input.contacts,
+            path_tolerance: 0.0,
         }));
         self.rebuilds += 1;
         self.scene = Some((key, scene.clone()));

@@ -6,9 +6,11 @@
 //! 1 when no graphics adapter can be opened, rendering or encoding fails, or the file
 //! cannot be written (written atomically: no partial file, an old one kept).
 //! `--json` prints `{"frames", "duration_s", "size", "fps", "bytes", "seconds",
-//! "frames_per_second", "adapter", "backend"}`: `frames_per_second` is frames rendered
-//! and encoded per wall-clock second, the figure to compare with `fps` (≥ `fps` is
-//! faster than real time).
+//! "frames_per_second", "render_seconds", "encode_seconds", "adapter", "backend"}`:
+//! `frames_per_second` is frames rendered and encoded per wall-clock second, the figure
+//! to compare with `fps` (≥ `fps` is faster than real time); `render_seconds` is the
+//! rendering thread's time in frames, `encode_seconds` the encoder thread's busy time
+//! (the two overlap).
 
 use super::cell_cmd::cell_error;
 use super::render_cmd::load_solution_of;
@@ -71,7 +73,8 @@ pub fn run(a: &RecordArgs<'_>) -> Result<(), CliError> {
         }
         true
     };
-    let bytes = record_to_file(&film, &mut gpu, a.out, &mut bar).map_err(CliError::failed)?.ok_or_else(|| CliError::failed("cancelled"))?;
+    let recorded = record_to_file(&film, &mut gpu, a.out, &mut bar).map_err(CliError::failed)?.ok_or_else(|| CliError::failed("cancelled"))?;
+    let bytes = recorded.bytes;
     let seconds = started.elapsed().as_secs_f64();
     if show {
         eprintln!();
@@ -87,6 +90,8 @@ pub fn run(a: &RecordArgs<'_>) -> Result<(), CliError> {
             "bytes": bytes,
             "seconds": seconds,
             "frames_per_second": rate,
+            "render_seconds": recorded.render_seconds,
+            "encode_seconds": recorded.encode_seconds,
             "adapter": gpu.adapter.name,
             "backend": gpu.adapter.backend.to_string(),
         })

@@ -177,30 +177,63 @@ impl openh264::formats::YUVSource for Planes<'_> {
     }
 }
 
+/// BT.601 limited-range coefficients (Y from R, G, B; U; V) per full-scale channel,
+/// as the standard gives them for 8-bit levels.
+const Y_COEF: [f64; 3] = [65.481, 128.553, 24.966];
+const U_COEF: [f64; 3] = [-37.797, -74.203, 112.0];
+const V_COEF: [f64; 3] = [112.0, -93.786, -18.214];
+
+/// A coefficient in 16-bit fixed point for a channel summed over `n` pixels: level =
+/// Σ coef·channel / (255·n), rounded.
+const fn fixed(c: f64, n: f64) -> i32 {
+    let x = c * 65536.0 / (255.0 * n);
+    if x < 0.0 {
+        (x - 0.5) as i32
+    } else {
+        (x + 0.5) as i32
+    }
+}
+
+const fn fixed3(c: [f64; 3], n: f64) -> [i32; 3] {
+    [fixed(c[0], n), fixed(c[1], n), fixed(c[2], n)]
+}
+
+const Y_FIXED: [i32; 3] = fixed3(Y_COEF, 1.0);
+const U_FIXED: [i32; 3] = fixed3(U_COEF, 4.0);
+const V_FIXED: [i32; 3] = fixed3(V_COEF, 4.0);
+
+/// `offset` + Σ coef·channel in fixed point, rounded to the nearest level and clamped.
+#[inline(always)]
+fn level(coef: [i32; 3], rgb: [i32; 3], offset: i32) -> u8 {
+    let x = coef[0] * rgb[0] + coef[1] * rgb[1] + coef[2] * rgb[2];
+    (offset + ((x + 32768) >> 16)).clamp(0, 255) as u8
+}
+
 /// RGBA (sRGB) to BT.601 limited-range YUV 4:2:0 into `out` (Y plane, then U, then V;
 /// chroma from the mean of each 2×2 block), rounded to the nearest level (the crate's
 /// own conversion truncates, which shifts every colour by up to a level per plane).
+/// Integer arithmetic, two rows at a time: it runs on every frame of a film.
 fn rgba_to_yuv420(rgba: &[u8], w: usize, h: usize, out: &mut Vec<u8>) {
     let (cw, ch) = (w / 2, h / 2);
     out.clear();
     out.resize(w * h + 2 * cw * ch, 0);
     let (y_plane, chroma) = out.split_at_mut(w * h);
     let (u_plane, v_plane) = chroma.split_at_mut(cw * ch);
-    let level = |x: f32| x.round().clamp(0.0, 255.0) as u8;
-    for (i, p) in rgba.chunks_exact(4).enumerate() {
-        let [r, g, b] = [p[0], p[1], p[2]].map(|c| c as f32);
-        y_plane[i] = level(16.0 + (65.481 * r + 128.553 * g + 24.966 * b) / 255.0);
-    }
-    for cy in 0..ch {
-        for cx in 0..cw {
-            let mut sum = [0.0f32; 3];
-            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                let p = &rgba[((2 * cy + dy) * w + 2 * cx + dx) * 4..][..3];
-                (0..3).for_each(|k| sum[k] += p[k] as f32 / 4.0);
-            }
-            let [r, g, b] = sum;
-            u_plane[cy * cw + cx] = level(128.0 + (-37.797 * r - 74.203 * g + 112.0 * b) / 255.0);
-            v_plane[cy * cw + cx] = level(128.0 + (112.0 * r - 93.786 * g - 18.214 * b) / 255.0);
+    let rgb = |p: &[u8]| [p[0] as i32, p[1] as i32, p[2] as i32];
+    for (y, (src, dst)) in rgba.chunks_exact(4 * w).zip(y_plane.chunks_exact_mut(w)).enumerate() {
+        for (p, out) in src.chunks_exact(4).zip(dst.iter_mut()) {
+            *out = level(Y_FIXED, rgb(p), 16);
+        }
+        if y % 2 == 1 || y / 2 >= ch {
+            continue;
+        }
+        let below = &rgba[(y + 1) * 4 * w..][..4 * w];
+        let (us, vs) = (&mut u_plane[y / 2 * cw..][..cw], &mut v_plane[y / 2 * cw..][..cw]);
+        for (cx, (u, v)) in us.iter_mut().zip(vs.iter_mut()).enumerate() {
+            let [a, b, c, d] = [&src[8 * cx..], &src[8 * cx + 4..], &below[8 * cx..], &below[8 * cx + 4..]].map(rgb);
+            let sum = [0, 1, 2].map(|k| a[k] + b[k] + c[k] + d[k]);
+            *u = level(U_FIXED, sum, 128);
+            *v = level(V_FIXED, sum, 128);
         }
     }
 }
@@ -301,5 +334,59 @@ impl Encoder for Gif {
 
     fn finish(self: Box<Self>) -> Result<Vec<u8>, String> {
         self.writer.into_inner().map_err(|e| format!("GIF writer: {e}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// The standard's formula in floating point, one level value.
+    fn reference(coef: [f64; 3], rgb: [f64; 3], offset: f64) -> f64 {
+        (offset + (coef[0] * rgb[0] + coef[1] * rgb[1] + coef[2] * rgb[2]) / 255.0).round().clamp(0.0, 255.0)
+    }
+
+    #[test]
+    fn the_fixed_point_conversion_is_the_standards_formula_within_a_level() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+        let (w, h) = (34, 18);
+        let rgba: Vec<u8> = (0..w * h * 4).map(|_| rng.random::<u8>()).collect();
+        let mut out = Vec::new();
+        rgba_to_yuv420(&rgba, w, h, &mut out);
+        assert_eq!(out.len(), w * h * 3 / 2);
+        let px = |x: usize, y: usize| {
+            let p = &rgba[(y * w + x) * 4..];
+            [p[0] as f64, p[1] as f64, p[2] as f64]
+        };
+        let mut exact = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let want = reference(Y_COEF, px(x, y), 16.0);
+                let got = out[y * w + x] as f64;
+                assert!((got - want).abs() <= 1.0, "Y at {x},{y}: {got} vs {want}");
+                exact += (got == want) as usize;
+            }
+        }
+        let (cw, ch) = (w / 2, h / 2);
+        for cy in 0..ch {
+            for cx in 0..cw {
+                let mean = [0, 1, 2].map(|k| [(0, 0), (1, 0), (0, 1), (1, 1)].iter().map(|&(dx, dy)| px(2 * cx + dx, 2 * cy + dy)[k]).sum::<f64>() / 4.0);
+                for (plane, coef) in [(0, U_COEF), (1, V_COEF)] {
+                    let want = reference(coef, mean, 128.0);
+                    let got = out[w * h + plane * cw * ch + cy * cw + cx] as f64;
+                    assert!((got - want).abs() <= 1.0, "chroma {plane} at {cx},{cy}: {got} vs {want}");
+                }
+            }
+        }
+        // Off by one only where the exact value sits within rounding of a half level.
+        assert!(exact * 100 >= 99 * w * h, "{exact} of {} exact", w * h);
+        // Black, white and pure red land on the standard's levels.
+        let mut one = Vec::new();
+        for (rgb, yuv) in [([0u8, 0, 0], [16u8, 128, 128]), ([255, 255, 255], [235, 128, 128]), ([255, 0, 0], [81, 90, 240])] {
+            let frame: Vec<u8> = std::iter::repeat_n([rgb[0], rgb[1], rgb[2], 255], 4).flatten().collect();
+            rgba_to_yuv420(&frame, 2, 2, &mut one);
+            assert_eq!([one[0], one[4], one[5]], yuv, "{rgb:?}");
+        }
     }
 }

@@ -13,8 +13,8 @@ pub mod caption;
 pub mod encode;
 
 use crate::cell::Cell;
-use crate::render::headless::{Headless, RenderError};
-use crate::render::{build_scene, palette, Bounds, OrbitCamera, Progress, SceneInput, ViewPreset};
+use crate::render::headless::{Headless, Pending, RenderError};
+use crate::render::{add_floor, build_scene, floor_scene, palette, Bounds, Layers, OrbitCamera, Progress, SceneInput, ViewPreset};
 use crate::robot::mesh::TriMesh;
 use crate::robot::Shape;
 use crate::solution::Solution;
@@ -73,6 +73,10 @@ pub const FILM_SAMPLES: u32 = 1;
 /// The grid the film's robot meshes are lightened to, in pixels at the cell's centre.
 const FILM_MESH_PIXELS: f32 = 3.0;
 
+/// How far a film's drawn tool paths may stray from the sampled motion, in pixels at
+/// the cell's centre.
+const PATH_PIXELS: f32 = 0.5;
+
 impl FilmOptions {
     /// Refuses options that make no film: the message names the option.
     pub fn check(&self) -> Result<(), String> {
@@ -96,6 +100,11 @@ pub struct Film {
     timeline: Timeline,
     options: FilmOptions,
     camera: OrbitCamera,
+    /// Metres a pixel spans at the cell's centre.
+    pixel: f32,
+    /// The content every frame is drawn within (robots at home, whole tours): the
+    /// floor is drawn under it, the same in every frame.
+    bounds: Bounds,
     painter: Painter,
 }
 
@@ -110,7 +119,7 @@ impl Film {
         let camera = fitted(&scene.bounds(), options.view, aspect);
         let pixel = 2.0 * camera.distance * (camera.fov_y * 0.5).tan() / options.size[1].max(1) as f32;
         let cell = light_copy(cell, (FILM_MESH_PIXELS * pixel).clamp(0.002, 0.05));
-        let film = Film { cell, solution: solution.clone(), timeline, options, camera, painter: Painter::new()? };
+        let film = Film { cell, solution: solution.clone(), timeline, options, camera, pixel, bounds: scene.bounds(), painter: Painter::new()? };
         if film.frames() > MAX_FRAMES {
             return Err(format!("the film would have {} frames (at most {MAX_FRAMES}): lower --fps or --loops, or raise --speed", film.frames()));
         }
@@ -158,20 +167,56 @@ impl Film {
         c
     }
 
-    /// Frame `k`: the scene at its time, the caption over it.
-    pub fn frame(&self, gpu: &mut Headless, k: usize) -> Result<RgbaImage, RenderError> {
-        self.frame_at(gpu, self.time_of(k), &self.camera(k))
+    /// Frame `k`: the scene at its time, the caption over it, drawn into `spare` (an
+    /// earlier frame's pixels, reused; empty for a new buffer).
+    pub fn frame(&self, gpu: &mut Headless, k: usize, spare: Vec<u8>) -> Result<RgbaImage, RenderError> {
+        let pending = self.submit_frame(gpu, k)?;
+        self.finish_frame(gpu, pending, k, spare)
+    }
+
+    /// Starts rendering frame `k` ([`Headless::submit`]): the next frame can render
+    /// while the one before is finished.
+    pub fn submit_frame(&self, gpu: &mut Headless, k: usize) -> Result<Pending, RenderError> {
+        self.submit_at(gpu, self.time_of(k), &self.camera(k))
+    }
+
+    /// Reads frame `k` back into `spare` and draws its caption.
+    pub fn finish_frame(&self, gpu: &mut Headless, pending: Pending, k: usize, spare: Vec<u8>) -> Result<RgbaImage, RenderError> {
+        let mut img = gpu.finish(pending, spare)?;
+        self.painter.draw(&mut img, &self.caption(self.time_of(k)));
+        Ok(img)
     }
 
     /// The frame at cycle time `t` seen by `camera` (what `takt render --at` draws).
     pub fn frame_at(&self, gpu: &mut Headless, t: f64, camera: &OrbitCamera) -> Result<RgbaImage, RenderError> {
         let t = t.clamp(0.0, self.timeline.cycle);
-        let poses = self.timeline.poses(t);
-        let progress = progress_at(&self.cell, &self.timeline, t);
-        let input = SceneInput { solution: Some(&self.solution), poses: Some(&poses), progress: Some(&progress), ..SceneInput::new(&self.cell) };
-        let mut img = gpu.render(&build_scene(&input), camera, self.options.size)?;
+        let pending = self.submit_at(gpu, t, camera)?;
+        let mut img = gpu.finish(pending, Vec::new())?;
         self.painter.draw(&mut img, &self.caption(t));
         Ok(img)
+    }
+
+    /// Renders the floor once into `gpu`'s backdrop for a film of a fixed view (an orbit
+    /// sees it from another side every frame): every frame then draws only the rest.
+    pub fn set_backdrop(&self, gpu: &mut Headless) -> Result<(), RenderError> {
+        gpu.clear_backdrop();
+        if let View::Fixed(_) = self.options.view {
+            gpu.set_backdrop(&floor_scene(self.bounds), &self.camera, self.options.size)?;
+        }
+        Ok(())
+    }
+
+    fn submit_at(&self, gpu: &mut Headless, t: f64, camera: &OrbitCamera) -> Result<Pending, RenderError> {
+        let t = t.clamp(0.0, self.timeline.cycle);
+        let poses = self.timeline.poses(t);
+        let progress = progress_at(&self.cell, &self.timeline, t);
+        let layers = Layers { grid: false, ..Layers::default() };
+        let input = SceneInput { solution: Some(&self.solution), poses: Some(&poses), progress: Some(&progress), path_tolerance: PATH_PIXELS * self.pixel, layers, ..SceneInput::new(&self.cell) };
+        let mut scene = build_scene(&input);
+        if !gpu.has_backdrop(camera, self.options.size) {
+            add_floor(&mut scene, self.bounds);
+        }
+        gpu.submit(&scene, camera, self.options.size)
     }
 
     /// The caption at cycle time `t`.
@@ -249,23 +294,49 @@ fn light_copy(cell: &Cell, grid: f32) -> Cell {
     out
 }
 
+/// What recording a film took: the file's size and where the time went.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Recorded {
+    /// Bytes of the video file.
+    pub bytes: usize,
+    /// Seconds spent rendering and reading back frames (the rendering thread).
+    pub render_seconds: f64,
+    /// Seconds the encoder was busy (its own thread, in parallel with rendering).
+    pub encode_seconds: f64,
+}
+
 /// Films `film` into the video file `path` (format by its extension), written atomically
 /// (no partial file; an old file stays until the new one is complete). Returns the
-/// file's size, or `None` when `progress` cancelled.
-pub fn record_to_file(film: &Film, gpu: &mut Headless, path: &std::path::Path, progress: &mut dyn FnMut(usize, usize) -> bool) -> Result<Option<usize>, String> {
+/// file's size and timings, or `None` when `progress` cancelled.
+pub fn record_to_file(film: &Film, gpu: &mut Headless, path: &std::path::Path, progress: &mut dyn FnMut(usize, usize) -> bool) -> Result<Option<Recorded>, String> {
     let format = encode::Format::from_path(path)?;
-    let Some(bytes) = record(film, gpu, format, progress)? else { return Ok(None) };
+    let Some((recorded, bytes)) = record(film, gpu, format, progress)? else { return Ok(None) };
     crate::atomic::write_replacing(path, &bytes, false).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
-    Ok(Some(bytes.len()))
+    Ok(Some(recorded))
 }
 
 /// Renders every frame of `film` on `gpu` and encodes them into `format`, calling
 /// `progress(frames done, frames)` after each; `progress` returning false cancels
-/// (`Ok(None)`). Rendering and encoding run on two threads.
-pub fn record(film: &Film, gpu: &mut Headless, format: encode::Format, progress: &mut dyn FnMut(usize, usize) -> bool) -> Result<Option<Vec<u8>>, String> {
+/// (`Ok(None)`). Rendering and encoding run on two threads, and each frame renders
+/// while the one before is read back. Gives the timings and the file's bytes.
+pub fn record(film: &Film, gpu: &mut Headless, format: encode::Format, progress: &mut dyn FnMut(usize, usize) -> bool) -> Result<Option<(Recorded, Vec<u8>)>, String> {
+    film.set_backdrop(gpu).map_err(|e| e.to_string())?;
+    let out = record_frames(film, gpu, format, progress);
+    gpu.clear_backdrop();
+    out
+}
+
+fn record_frames(film: &Film, gpu: &mut Headless, format: encode::Format, progress: &mut dyn FnMut(usize, usize) -> bool) -> Result<Option<(Recorded, Vec<u8>)>, String> {
     let o = film.options;
     let n = film.frames();
-    let render = |gpu: &mut Headless, k: usize| film.frame(gpu, k).map_err(|e| e.to_string());
+    let render_seconds = std::cell::Cell::new(0.0);
+    let timed = |f: &mut dyn FnMut() -> Result<RgbaImage, RenderError>| {
+        let started = std::time::Instant::now();
+        let img = f().map_err(|e| e.to_string());
+        render_seconds.set(render_seconds.get() + started.elapsed().as_secs_f64());
+        img
+    };
+    let render = |gpu: &mut Headless, k: usize| timed(&mut || film.frame(gpu, k, Vec::new()));
     // A GIF's palette comes from the first frame and the last (every tour and target in
     // its colour).
     let first = render(gpu, 0)?;
@@ -276,19 +347,36 @@ pub fn record(film: &Film, gpu: &mut Headless, format: encode::Format, progress:
     // Both are sent as they are (frame 0 and frame n − 1), not rendered again.
     let (mut first, mut last) = (Some(first), last);
     let (tx, rx) = std::sync::mpsc::sync_channel::<RgbaImage>(4);
+    // Encoded frames' buffers go back to the renderer to be drawn into again.
+    let (recycle, spares) = std::sync::mpsc::channel::<Vec<u8>>();
     std::thread::scope(|s| {
-        let worker = s.spawn(move || -> Result<Box<dyn encode::Encoder>, String> {
+        let worker = s.spawn(move || -> Result<(Box<dyn encode::Encoder>, f64), String> {
+            let mut busy = 0.0;
             for img in rx {
+                let started = std::time::Instant::now();
                 encoder.push(&img)?;
+                busy += started.elapsed().as_secs_f64();
+                let _ = recycle.send(img.into_raw());
             }
-            Ok(encoder)
+            Ok((encoder, busy))
         });
         let mut feed = || -> Result<bool, String> {
+            // Frame k + 1 renders while frame k is read back and captioned.
+            let mut ahead: Option<Pending> = None;
             for k in 0..n {
                 let img = match (first.take(), k + 1 == n) {
                     (Some(img), _) => img,
                     (None, true) => last.take().map_or_else(|| render(gpu, k), Ok)?,
-                    (None, false) => render(gpu, k)?,
+                    (None, false) => timed(&mut || {
+                        let pending = match ahead.take() {
+                            Some(p) => p,
+                            None => film.submit_frame(gpu, k)?,
+                        };
+                        if k + 2 < n {
+                            ahead = Some(film.submit_frame(gpu, k + 1)?);
+                        }
+                        film.finish_frame(gpu, pending, k, spares.try_recv().unwrap_or_default())
+                    })?,
                 };
                 if tx.send(img).is_err() {
                     // The encoder stopped: its error is the one to report.
@@ -302,9 +390,14 @@ pub fn record(film: &Film, gpu: &mut Headless, format: encode::Format, progress:
         };
         let finished = feed();
         drop(tx);
-        let encoder = worker.join().map_err(|_| "the video encoder stopped unexpectedly".to_string())??;
+        let (encoder, encode_seconds) = worker.join().map_err(|_| "the video encoder stopped unexpectedly".to_string())??;
         match finished? {
-            true => encoder.finish().map(Some),
+            true => {
+                let started = std::time::Instant::now();
+                let bytes = encoder.finish()?;
+                let encode_seconds = encode_seconds + started.elapsed().as_secs_f64();
+                Ok(Some((Recorded { bytes: bytes.len(), render_seconds: render_seconds.get(), encode_seconds }, bytes)))
+            }
             false => Ok(None),
         }
     })

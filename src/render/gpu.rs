@@ -48,6 +48,9 @@ pub struct RenderTarget {
     /// (GL), where the blit encodes in its shader instead.
     raw_view: Option<wgpu::TextureView>,
     msaa: Option<wgpu::TextureView>,
+    /// The depth buffer (copyable where single-sample, so a cached backdrop can be
+    /// copied in).
+    depth_texture: wgpu::Texture,
     depth: wgpu::TextureView,
     /// Unique per target, so a [`Blit`] knows when to rebind.
     id: u64,
@@ -70,7 +73,7 @@ impl RenderTarget {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST,
             view_formats,
         });
         let msaa = (samples > 1).then(|| {
@@ -87,18 +90,18 @@ impl RenderTarget {
                 })
                 .create_view(&Default::default())
         });
-        let depth = device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("takt depth"),
-                size: extent,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format: DEPTH_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            })
-            .create_view(&Default::default());
+        let copyable = if samples == 1 { wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST } else { wgpu::TextureUsages::empty() };
+        let depth_texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("takt depth"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: samples,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | copyable,
+            view_formats: &[],
+        });
+        let depth = depth_texture.create_view(&Default::default());
         let view = texture.create_view(&Default::default());
         let raw_view = if raw_format == format {
             Some(texture.create_view(&Default::default()))
@@ -107,7 +110,21 @@ impl RenderTarget {
         };
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         let id = NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        RenderTarget { size, samples, texture, view, raw_view, msaa, depth, id }
+        RenderTarget { size, samples, texture, view, raw_view, msaa, depth_texture, depth, id }
+    }
+
+    /// Records copying `from`'s colour and depth into this target (same size, both
+    /// single-sample): a cached backdrop that [`Renderer::render_onto`] then draws over.
+    /// False (nothing recorded) where the targets do not match.
+    pub fn copy_from(&self, encoder: &mut wgpu::CommandEncoder, from: &RenderTarget) -> bool {
+        if self.size != from.size || self.samples != 1 || from.samples != 1 {
+            return false;
+        }
+        let extent = wgpu::Extent3d { width: self.size[0], height: self.size[1], depth_or_array_layers: 1 };
+        for (src, dst) in [(&from.texture, &self.texture), (&from.depth_texture, &self.depth_texture)] {
+            encoder.copy_texture_to_texture(src.as_image_copy(), dst.as_image_copy(), extent);
+        }
+        true
     }
 }
 
@@ -166,6 +183,8 @@ struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+    /// A closed surface wound outward: drawn with back faces culled.
+    closed: bool,
     /// Keeps a loaded mesh alive so its address (the cache key) is not reused.
     _source: MeshSource,
     last_used: u64,
@@ -175,23 +194,30 @@ struct GpuMesh {
 #[derive(Default)]
 struct MeshLayer {
     instances: InstanceBuffer,
-    draws: Vec<(usize, Range<u32>)>,
+    /// (mesh key, instances, mirrored): a mirroring model matrix turns the winding
+    /// round, so those instances are drawn two-sided.
+    draws: Vec<(usize, Range<u32>, bool)>,
     sorted: Vec<MeshInstance>,
+}
+
+/// Whether `m` mirrors (its linear part has a negative determinant).
+fn mirrors(m: &MeshInstance) -> bool {
+    glam::Mat3::from_cols_array_2d(&[m.model[0][..3].try_into().expect("3"), m.model[1][..3].try_into().expect("3"), m.model[2][..3].try_into().expect("3")]).determinant() < 0.0
 }
 
 impl MeshLayer {
     fn update(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene, items: &[(u32, MeshInstance)], label: &str) {
         self.sorted.clear();
         self.draws.clear();
-        let mut order: Vec<(u32, usize)> = items.iter().enumerate().map(|(i, (m, _))| (*m, i)).collect();
+        let mut order: Vec<(u32, bool, usize)> = items.iter().enumerate().map(|(i, (m, inst))| (*m, mirrors(inst), i)).collect();
         order.sort_unstable();
         let mut start = 0u32;
-        for (k, &(mesh, i)) in order.iter().enumerate() {
+        for (k, &(mesh, mirrored, i)) in order.iter().enumerate() {
             self.sorted.push(items[i].1);
-            let last = order.get(k + 1).is_none_or(|n| n.0 != mesh);
+            let last = order.get(k + 1).is_none_or(|n| (n.0, n.1) != (mesh, mirrored));
             if last {
                 let end = (k + 1) as u32;
-                self.draws.push((scene.meshes[mesh as usize].key(), start..end));
+                self.draws.push((scene.meshes[mesh as usize].key(), start..end, mirrored));
                 start = end;
             }
         }
@@ -207,6 +233,9 @@ pub struct Renderer {
     frame: wgpu::Buffer,
     frame_group: wgpu::BindGroup,
     solid_pipeline: wgpu::RenderPipeline,
+    /// Opaque closed meshes: back faces culled (a CPU renderer then rasterises and
+    /// shades about half the triangles).
+    closed_pipeline: wgpu::RenderPipeline,
     glass_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     point_pipeline: wgpu::RenderPipeline,
@@ -226,10 +255,10 @@ const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 8] = wgpu::vertex_attr_array!
 const LINE_ATTRIBUTES: [wgpu::VertexAttribute; 3] = wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
 const POINT_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4];
 
-/// How a pipeline blends and writes depth.
+/// How a pipeline blends and writes depth, and which faces it draws.
 #[derive(Clone, Copy)]
 enum Blending {
-    Opaque,
+    Opaque { cull: bool },
     Transparent { depth_write: bool },
 }
 
@@ -266,15 +295,15 @@ impl Renderer {
         let line_buffers = [layout_of(std::mem::size_of::<LineInstance>(), wgpu::VertexStepMode::Instance, &LINE_ATTRIBUTES[..])];
         let point_buffers = [layout_of(std::mem::size_of::<PointInstance>(), wgpu::VertexStepMode::Instance, &POINT_ATTRIBUTES[..])];
         let make = |label: &str, module: &wgpu::ShaderModule, buffers: &[Option<wgpu::VertexBufferLayout>], blending: Blending| {
-            let (blend, depth_write) = match blending {
-                Blending::Opaque => (None, true),
-                Blending::Transparent { depth_write } => (Some(wgpu::BlendState::ALPHA_BLENDING), depth_write),
+            let (blend, depth_write, cull) = match blending {
+                Blending::Opaque { cull } => (None, true, cull),
+                Blending::Transparent { depth_write } => (Some(wgpu::BlendState::ALPHA_BLENDING), depth_write, false),
             };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
                 vertex: wgpu::VertexState { module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers },
-                primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, cull_mode: None, ..Default::default() },
+                primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, cull_mode: cull.then_some(wgpu::Face::Back), ..Default::default() },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(depth_write),
@@ -296,7 +325,8 @@ impl Renderer {
         Renderer {
             format,
             samples,
-            solid_pipeline: make("takt solid", &mesh, &mesh_buffers, Blending::Opaque),
+            solid_pipeline: make("takt solid", &mesh, &mesh_buffers, Blending::Opaque { cull: false }),
+            closed_pipeline: make("takt solid closed", &mesh, &mesh_buffers, Blending::Opaque { cull: true }),
             glass_pipeline: make("takt glass", &mesh, &mesh_buffers, Blending::Transparent { depth_write: false }),
             line_pipeline: make("takt lines", &line, &line_buffers, Blending::Transparent { depth_write: true }),
             point_pipeline: make("takt points", &point, &point_buffers, Blending::Transparent { depth_write: true }),
@@ -341,7 +371,8 @@ impl Renderer {
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("takt mesh vertices"), contents: bytemuck::cast_slice(&data.vertices), usage: wgpu::BufferUsages::VERTEX });
             let indices =
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("takt mesh indices"), contents: bytemuck::cast_slice(&data.indices), usage: wgpu::BufferUsages::INDEX });
-            self.meshes.insert(key, GpuMesh { vertices, indices, index_count: data.indices.len() as u32, _source: source.clone(), last_used: self.frames });
+            let closed = data.facing == crate::robot::Facing::Outward;
+            self.meshes.insert(key, GpuMesh { vertices, indices, index_count: data.indices.len() as u32, closed, _source: source.clone(), last_used: self.frames });
         }
         // Meshes of a cell that was closed or edited away are dropped after a while.
         if self.meshes.len() > 64 {
@@ -363,22 +394,37 @@ impl Renderer {
 
     /// Renders the prepared scene into `target`, clearing it to the background colour.
     pub fn render(&self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget) {
+        self.render_pass(encoder, target, true, false);
+    }
+
+    /// As [`Renderer::render`], keeping the depth buffer too: a backdrop to copy into
+    /// other targets with [`RenderTarget::copy_from`] (single-sample targets only).
+    pub fn render_backdrop(&self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget) {
+        self.render_pass(encoder, target, true, true);
+    }
+
+    /// Renders the prepared scene over what `target` holds (colour and depth), e.g. a
+    /// backdrop copied in with [`RenderTarget::copy_from`].
+    pub fn render_onto(&self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget) {
+        self.render_pass(encoder, target, false, false);
+    }
+
+    fn render_pass(&self, encoder: &mut wgpu::CommandEncoder, target: &RenderTarget, clear: bool, keep_depth: bool) {
         let bg = palette::BACKGROUND;
+        let (color_load, depth_load) = match clear {
+            true => (wgpu::LoadOp::Clear(wgpu::Color { r: bg[0] as f64, g: bg[1] as f64, b: bg[2] as f64, a: 1.0 }), wgpu::LoadOp::Clear(1.0)),
+            false => (wgpu::LoadOp::Load, wgpu::LoadOp::Load),
+        };
         let (view, resolve) = match &target.msaa {
             Some(msaa) => (msaa, Some(&target.view)),
             None => (&target.view, None),
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("takt scene"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: resolve,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r: bg[0] as f64, g: bg[1] as f64, b: bg[2] as f64, a: 1.0 }), store: wgpu::StoreOp::Store },
-            })],
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment { view, depth_slice: None, resolve_target: resolve, ops: wgpu::Operations { load: color_load, store: wgpu::StoreOp::Store } })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &target.depth,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                depth_ops: Some(wgpu::Operations { load: depth_load, store: if keep_depth { wgpu::StoreOp::Store } else { wgpu::StoreOp::Discard } }),
                 stencil_ops: None,
             }),
             timestamp_writes: None,
@@ -392,7 +438,7 @@ impl Renderer {
     /// format, sample count and [`DEPTH_FORMAT`].
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_bind_group(0, &self.frame_group, &[]);
-        self.draw_meshes(pass, &self.solid_pipeline, &self.solid);
+        self.draw_meshes(pass, &self.solid_pipeline, Some(&self.closed_pipeline), &self.solid);
         for (pipeline, buf) in [(&self.line_pipeline, &self.lines), (&self.point_pipeline, &self.points)] {
             if let (Some(b), true) = (&buf.buffer, buf.count > 0) {
                 pass.set_pipeline(pipeline);
@@ -400,18 +446,23 @@ impl Renderer {
                 pass.draw(0..6, 0..buf.count);
             }
         }
-        self.draw_meshes(pass, &self.glass_pipeline, &self.glass);
+        self.draw_meshes(pass, &self.glass_pipeline, None, &self.glass);
     }
 
-    fn draw_meshes(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline, layer: &MeshLayer) {
+    /// Draws `layer`'s instances: closed meshes with `closed` where given (back faces
+    /// culled), everything else with `two_sided`.
+    fn draw_meshes(&self, pass: &mut wgpu::RenderPass<'_>, two_sided: &wgpu::RenderPipeline, closed: Option<&wgpu::RenderPipeline>, layer: &MeshLayer) {
         let Some(instances) = &layer.instances.buffer else { return };
         if layer.draws.is_empty() {
             return;
         }
-        pass.set_pipeline(pipeline);
         pass.set_vertex_buffer(1, instances.slice(..));
-        for (key, range) in &layer.draws {
+        for (key, range, mirrored) in &layer.draws {
             let Some(mesh) = self.meshes.get(key) else { continue };
+            pass.set_pipeline(match closed {
+                Some(p) if mesh.closed && !mirrored => p,
+                _ => two_sided,
+            });
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.index_count, 0, range.clone());

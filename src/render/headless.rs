@@ -57,6 +57,40 @@ pub enum RenderError {
     },
 }
 
+/// Frames that may be submitted and not yet read back.
+pub const FRAMES_IN_FLIGHT: usize = 2;
+
+/// One frame's target and readback buffer.
+struct Slot {
+    size: [u32; 2],
+    target: RenderTarget,
+    readback: wgpu::Buffer,
+    /// Bytes per row in `readback` (rows padded to 256 bytes).
+    padded: u64,
+    /// The submission whose readback is mapped or being mapped and not yet collected.
+    in_flight: Option<wgpu::SubmissionIndex>,
+    /// Counts the slot's submissions, so a [`Pending`] knows whether it was overtaken.
+    generation: u64,
+}
+
+/// What [`Headless::set_backdrop`] rendered, and for which view.
+struct Backdrop {
+    camera: OrbitCamera,
+    size: [u32; 2],
+    target: RenderTarget,
+}
+
+/// A frame submitted with [`Headless::submit`], to be read back with
+/// [`Headless::finish`].
+#[must_use = "a submitted frame is read back with Headless::finish"]
+pub struct Pending {
+    slot: usize,
+    generation: u64,
+    size: [u32; 2],
+    submission: wgpu::SubmissionIndex,
+    mapped: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+}
+
 /// A device for offscreen rendering, with a renderer for [`COLOR_FORMAT`] targets.
 pub struct Headless {
     /// The device.
@@ -69,9 +103,14 @@ pub struct Headless {
     renderer: Renderer,
     /// The adapter can view a texture in a second format (not on GL).
     view_formats: bool,
-    /// The last frame's target and readback buffer, reused while the size stays (a film
-    /// renders hundreds of frames of one size).
-    frame: Option<([u32; 2], RenderTarget, wgpu::Buffer)>,
+    /// Targets and readback buffers, reused while the size stays (a film renders
+    /// hundreds of frames of one size); two, so that one frame renders while the one
+    /// before is read back ([`Headless::submit`]).
+    slots: [Option<Slot>; FRAMES_IN_FLIGHT],
+    /// The slot the next submission uses.
+    next_slot: usize,
+    /// A rendered backdrop that frames of its camera and size start from.
+    backdrop: Option<Backdrop>,
     /// The first error the device reported outside an error scope (wgpu's default
     /// handler would panic): returned by the next render.
     errors: Arc<Mutex<Option<String>>>,
@@ -127,7 +166,7 @@ impl Headless {
         let errors = catch_device_errors(&device);
         let renderer = Renderer::new(&device, COLOR_FORMAT, samples);
         let view_formats = super::gpu::supports_view_formats(&adapter);
-        Ok(Headless { device, queue, adapter: info, max_size, renderer, view_formats, frame: None, errors })
+        Ok(Headless { device, queue, adapter: info, max_size, renderer, view_formats, slots: [None, None], next_slot: 0, backdrop: None, errors })
     }
 
     /// MSAA samples used.
@@ -137,52 +176,135 @@ impl Headless {
 
     /// Renders `scene` seen by `camera` into an image of `size` pixels.
     pub fn render(&mut self, scene: &Scene, camera: &OrbitCamera, size: [u32; 2]) -> Result<image::RgbaImage, RenderError> {
+        self.render_reusing(scene, camera, size, Vec::new())
+    }
+
+    /// As [`Headless::render`], the pixels written into `spare` (an earlier frame's
+    /// buffer, whatever its content): a film of hundreds of frames then allocates (and
+    /// page-faults in) no new 4 MB buffer per frame.
+    pub fn render_reusing(&mut self, scene: &Scene, camera: &OrbitCamera, size: [u32; 2], spare: Vec<u8>) -> Result<image::RgbaImage, RenderError> {
+        let pending = self.submit(scene, camera, size)?;
+        self.finish(pending, spare)
+    }
+
+    /// Renders `scene` (what stays the same from frame to frame: the floor) seen by
+    /// `camera` at `size` once and keeps colour and depth: every later frame of that
+    /// camera and size starts from a copy of it instead of a cleared target, and draws
+    /// only the rest (a CPU renderer saves the floor's fill every frame). Returns false,
+    /// keeping no backdrop, where the device renders with MSAA (films render without)
+    /// or on wgpu's GL backend (its depth copies left every later draw hidden behind the
+    /// backdrop: frames came out as the bare floor).
+    pub fn set_backdrop(&mut self, scene: &Scene, camera: &OrbitCamera, size: [u32; 2]) -> Result<bool, RenderError> {
+        self.backdrop = None;
+        if self.renderer.samples() != 1 || self.adapter.backend == wgpu::Backend::Gl {
+            return Ok(false);
+        }
         let [width, height] = size;
         if width > self.max_size || height > self.max_size {
             return Err(RenderError::TooLarge { width, height, max: self.max_size });
         }
-        // Rows of a texture-to-buffer copy are padded to 256 bytes.
-        let row = width as u64 * 4;
-        let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as u64) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as u64;
-        let (target, readback) = match &mut self.frame {
-            Some((s, t, b)) if *s == size => (&*t, &*b),
-            slot => {
-                let target = RenderTarget::new(&self.device, COLOR_FORMAT, self.renderer.samples(), size, self.view_formats);
-                let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("takt readback"),
-                    size: padded * height as u64,
-                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                    mapped_at_creation: false,
-                });
-                let (_, t, b) = slot.insert((size, target, readback));
-                (&*t, &*b)
-            }
-        };
+        let target = RenderTarget::new(&self.device, COLOR_FORMAT, 1, size, self.view_formats);
         self.renderer.prepare(&self.device, &self.queue, scene, camera, size);
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("takt headless") });
-        self.renderer.render(&mut encoder, target);
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo { texture: &target.texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
-            wgpu::TexelCopyBufferInfo { buffer: readback, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded as u32), rows_per_image: Some(height) } },
-            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-        );
-        self.queue.submit([encoder.finish()]);
-        let slice = readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
-        rx.recv().map_err(|e| RenderError::Readback(e.to_string()))?.map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mut pixels = Vec::with_capacity((row * height as u64) as usize);
-        {
-            let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
-            for r in 0..height as usize {
-                let start = r * padded as usize;
-                pixels.extend_from_slice(&data[start..start + row as usize]);
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("takt backdrop") });
+        self.renderer.render_backdrop(&mut encoder, &target);
+        let submission = self.queue.submit([encoder.finish()]);
+        self.device.poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: None }).map_err(|e| RenderError::Readback(e.to_string()))?;
+        if let Some(reason) = self.errors.lock().ok().and_then(|mut e| e.take()) {
+            return Err(RenderError::Failed { adapter: self.adapter.name.clone(), reason });
+        }
+        self.backdrop = Some(Backdrop { camera: *camera, size, target });
+        Ok(true)
+    }
+
+    /// Whether frames seen by `camera` at `size` start from the backdrop (their scenes
+    /// then leave out what it holds).
+    pub fn has_backdrop(&self, camera: &OrbitCamera, size: [u32; 2]) -> bool {
+        self.backdrop.as_ref().is_some_and(|b| b.camera == *camera && b.size == size)
+    }
+
+    /// Drops the backdrop: frames start from a cleared target again.
+    pub fn clear_backdrop(&mut self) {
+        self.backdrop = None;
+    }
+
+    /// Starts rendering `scene` seen by `camera` into an image of `size` pixels and
+    /// returns without waiting: the frame is read back by [`Headless::finish`]. Up to
+    /// [`FRAMES_IN_FLIGHT`] frames may be pending; the next one then renders (on a CPU
+    /// renderer's threads) while the caller reads back and uses the one before. A
+    /// further submission waits for the oldest and drops it (its `finish` fails).
+    pub fn submit(&mut self, scene: &Scene, camera: &OrbitCamera, size: [u32; 2]) -> Result<Pending, RenderError> {
+        let [width, height] = size;
+        if width > self.max_size || height > self.max_size {
+            return Err(RenderError::TooLarge { width, height, max: self.max_size });
+        }
+        let index = self.next_slot;
+        self.next_slot = (index + 1) % FRAMES_IN_FLIGHT;
+        if let Some(slot) = &mut self.slots[index] {
+            // A frame left uncollected: wait for it and release its mapping.
+            if let Some(submission) = slot.in_flight.take() {
+                self.device.poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: None }).map_err(|e| RenderError::Readback(e.to_string()))?;
+                slot.readback.unmap();
             }
         }
-        readback.unmap();
+        if self.slots[index].as_ref().is_none_or(|s| s.size != size) {
+            // Rows of a texture-to-buffer copy are padded to 256 bytes.
+            let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as u64;
+            let padded = (width as u64 * 4).div_ceil(align) * align;
+            let target = RenderTarget::new(&self.device, COLOR_FORMAT, self.renderer.samples(), size, self.view_formats);
+            let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("takt readback"),
+                size: padded * height as u64,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            let generation = self.slots[index].as_ref().map_or(0, |s| s.generation);
+            self.slots[index] = Some(Slot { size, target, readback, padded, in_flight: None, generation });
+        }
+        let slot = self.slots[index].as_mut().expect("made above");
+        self.renderer.prepare(&self.device, &self.queue, scene, camera, size);
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("takt headless") });
+        match &self.backdrop {
+            Some(b) if b.camera == *camera && b.size == size && slot.target.copy_from(&mut encoder, &b.target) => self.renderer.render_onto(&mut encoder, &slot.target),
+            _ => self.renderer.render(&mut encoder, &slot.target),
+        }
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo { texture: &slot.target.texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            wgpu::TexelCopyBufferInfo { buffer: &slot.readback, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(slot.padded as u32), rows_per_image: Some(height) } },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+        let submission = self.queue.submit([encoder.finish()]);
+        let (tx, mapped) = std::sync::mpsc::channel();
+        slot.readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        slot.in_flight = Some(submission.clone());
+        slot.generation += 1;
+        Ok(Pending { slot: index, generation: slot.generation, size, submission, mapped })
+    }
+
+    /// Waits for the frame `pending` and reads it back into `spare` (an earlier frame's
+    /// buffer, whatever its content, or empty).
+    pub fn finish(&mut self, pending: Pending, spare: Vec<u8>) -> Result<image::RgbaImage, RenderError> {
+        let [width, height] = pending.size;
+        let slot = match &mut self.slots[pending.slot] {
+            Some(s) if s.generation == pending.generation && s.in_flight.is_some() => s,
+            _ => return Err(RenderError::Readback("the frame was overtaken by later submissions before it was read back".into())),
+        };
+        self.device.poll(wgpu::PollType::Wait { submission_index: Some(pending.submission), timeout: None }).map_err(|e| RenderError::Readback(e.to_string()))?;
+        pending.mapped.recv().map_err(|e| RenderError::Readback(e.to_string()))?.map_err(|e| RenderError::Readback(e.to_string()))?;
+        slot.in_flight = None;
+        let row = width as usize * 4;
+        let mut pixels = spare;
+        pixels.clear();
+        pixels.reserve(row * height as usize);
+        {
+            let data = slot.readback.slice(..).get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+            for r in 0..height as usize {
+                let start = r * slot.padded as usize;
+                pixels.extend_from_slice(&data[start..start + row]);
+            }
+        }
+        slot.readback.unmap();
         if let Some(reason) = self.errors.lock().ok().and_then(|mut e| e.take()) {
             return Err(RenderError::Failed { adapter: self.adapter.name.clone(), reason });
         }

@@ -20,4 +20,4 @@ pub mod scene;
 
 pub use camera::{Bounds, OrbitCamera, ViewPreset};
 pub use gpu::{Blit, RenderTarget, Renderer};
-pub use scene::{build_scene, Layers, Progress, RoadmapView, Scene, SceneInput, Selection};
+pub use scene::{add_floor, build_scene, floor_scene, Layers, Progress, RoadmapView, Scene, SceneInput, Selection};

@@ -1,7 +1,7 @@
 //! Triangle meshes for the GPU: unit primitives (box, cylinder, sphere, cone) that
 //! instances scale into place, and conversion of loaded link/obstacle meshes.
 
-use crate::robot::TriMesh;
+use crate::robot::{Facing, TriMesh};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use std::f32::consts::TAU;
@@ -17,15 +17,30 @@ pub struct Vertex {
 }
 
 /// An indexed triangle mesh ready for upload.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct MeshData {
     /// Vertices.
     pub vertices: Vec<Vertex>,
     /// Triangle list indices (counter-clockwise seen from outside).
     pub indices: Vec<u32>,
+    /// Whether the triangles form a closed surface wound counter-clockwise from outside
+    /// ([`Facing::Outward`]: drawn with back faces culled) or must be drawn two-sided.
+    pub facing: Facing,
+}
+
+impl Default for MeshData {
+    fn default() -> Self {
+        MeshData { vertices: Vec::new(), indices: Vec::new(), facing: Facing::TwoSided }
+    }
 }
 
 impl MeshData {
+    /// A closed primitive built so far, declared outward (checked by the tests).
+    fn closed(mut self) -> MeshData {
+        self.facing = Facing::Outward;
+        self
+    }
+
     fn push(&mut self, pos: Vec3, normal: Vec3) -> u32 {
         self.vertices.push(Vertex { pos: pos.to_array(), normal: normal.to_array() });
         (self.vertices.len() - 1) as u32
@@ -46,14 +61,15 @@ impl MeshData {
                 m.indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
             }
         }
-        m
+        m.closed()
     }
 
     /// The cylinder of radius 1 along z from −½ to ½, smooth sides, flat caps.
     pub fn unit_cylinder(segments: u32) -> MeshData {
         let mut m = MeshData::default();
+        // The last segment ends exactly where the first starts (a closed seam).
         let ring = |k: u32| {
-            let (s, c) = (TAU * k as f32 / segments as f32).sin_cos();
+            let (s, c) = (TAU * (k % segments) as f32 / segments as f32).sin_cos();
             Vec3::new(c, s, 0.0)
         };
         for k in 0..segments {
@@ -76,7 +92,7 @@ impl MeshData {
                 }
             }
         }
-        m
+        m.closed()
     }
 
     /// The unit sphere, `rings` × `segments` quads.
@@ -84,8 +100,10 @@ impl MeshData {
         let mut m = MeshData::default();
         for i in 0..=rings {
             let (st, ct) = (std::f32::consts::PI * i as f32 / rings as f32).sin_cos();
+            // The poles are points (sin π is not quite 0 in floating point).
+            let (st, ct) = if i == 0 || i == rings { (0.0, ct.signum()) } else { (st, ct) };
             for k in 0..=segments {
-                let (sp, cp) = (TAU * k as f32 / segments as f32).sin_cos();
+                let (sp, cp) = (TAU * (k % segments) as f32 / segments as f32).sin_cos();
                 let p = Vec3::new(st * cp, st * sp, ct);
                 m.push(p, p);
             }
@@ -98,14 +116,14 @@ impl MeshData {
                 m.indices.extend_from_slice(&[a, b, c, a, c, d]);
             }
         }
-        m
+        m.closed()
     }
 
     /// The cone with a base of radius 1 at z = 0 and its apex at z = 1.
     pub fn unit_cone(segments: u32) -> MeshData {
         let mut m = MeshData::default();
         for k in 0..segments {
-            let ang = |k: f32| TAU * k / segments as f32;
+            let ang = |k: f32| TAU * (k % segments as f32) / segments as f32;
             let dir = |a: f32| Vec3::new(a.cos(), a.sin(), 0.0);
             let (a0, a1, am) = (ang(k as f32), ang(k as f32 + 1.0), ang(k as f32 + 0.5));
             let n = |a: f32| (dir(a) + Vec3::Z).normalize();
@@ -118,13 +136,19 @@ impl MeshData {
             let q1 = m.push(dir(a1), -Vec3::Z);
             m.indices.extend_from_slice(&[c, q1, q0]);
         }
-        m
+        m.closed()
     }
 
-    /// A loaded mesh with area-weighted vertex normals.
+    /// A loaded mesh with area-weighted vertex normals; a closed mesh wound inside out
+    /// is turned outward (so it can be drawn with back faces culled).
     pub fn from_trimesh(mesh: &TriMesh) -> MeshData {
+        let facing = mesh.facing();
+        let triangles: Vec<[u32; 3]> = match facing {
+            Facing::Inward => mesh.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect(),
+            _ => mesh.triangles.clone(),
+        };
         let mut normals = vec![Vec3::ZERO; mesh.vertices.len()];
-        for t in &mesh.triangles {
+        for t in &triangles {
             let [a, b, c] = t.map(|i| Vec3::from_array(mesh.vertices[i as usize]));
             let n = (b - a).cross(c - a);
             for &i in t {
@@ -133,7 +157,8 @@ impl MeshData {
         }
         MeshData {
             vertices: mesh.vertices.iter().zip(&normals).map(|(p, n)| Vertex { pos: *p, normal: n.normalize_or(Vec3::Z).to_array() }).collect(),
-            indices: mesh.triangles.iter().flatten().copied().collect(),
+            indices: triangles.iter().flatten().copied().collect(),
+            facing: if facing == Facing::TwoSided { Facing::TwoSided } else { Facing::Outward },
         }
     }
 }
@@ -168,10 +193,32 @@ mod tests {
         (lo + hi) * 0.5
     }
 
+    /// The mesh as a [`TriMesh`] (positions and triangles only).
+    fn as_trimesh(m: &MeshData) -> TriMesh {
+        TriMesh { vertices: m.vertices.iter().map(|v| v.pos).collect(), triangles: m.indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect() }
+    }
+
     #[test]
     fn primitives_are_closed_and_outward() {
-        check(&MeshData::unit_box());
-        check(&MeshData::unit_cylinder(24));
-        check(&MeshData::unit_sphere(12, 24));
+        for m in [MeshData::unit_box(), MeshData::unit_cylinder(24), MeshData::unit_sphere(12, 24), MeshData::unit_cone(24)] {
+            check(&m);
+            // What they declare is what the triangles say.
+            assert_eq!(m.facing, Facing::Outward);
+            assert_eq!(as_trimesh(&m).facing(), Facing::Outward);
+        }
+    }
+
+    #[test]
+    fn an_inside_out_mesh_is_turned_outward_and_an_open_one_stays_two_sided() {
+        let outward = as_trimesh(&MeshData::unit_box());
+        let mut inside_out = outward.clone();
+        inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+        let fixed = MeshData::from_trimesh(&inside_out);
+        assert_eq!(fixed.facing, Facing::Outward);
+        assert_eq!(as_trimesh(&fixed).facing(), Facing::Outward);
+        check(&fixed);
+        let mut open = outward;
+        open.triangles.truncate(10);
+        assert_eq!(MeshData::from_trimesh(&open).facing, Facing::TwoSided);
     }
 }

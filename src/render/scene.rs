@@ -198,6 +198,10 @@ pub struct SceneInput<'a> {
     /// closer than the safety margin to another robot at these poses: drawn in
     /// [`palette::CONTACT`].
     pub contacts: Option<&'a [Vec<String>]>,
+    /// Tool paths are drawn simplified to within this many metres of the sampled path
+    /// (about half a pixel for a film: thousands of sub-pixel segments cost a CPU
+    /// renderer milliseconds a frame); 0 draws every sample.
+    pub path_tolerance: f32,
 }
 
 /// How far a played cycle has come, for [`SceneInput::progress`].
@@ -213,7 +217,7 @@ pub struct Progress {
 impl<'a> SceneInput<'a> {
     /// The cell alone, robots at home, every layer on.
     pub fn new(cell: &'a Cell) -> SceneInput<'a> {
-        SceneInput { cell, solution: None, poses: None, roadmap: None, selection: None, hover: None, stale: false, layers: Layers::default(), progress: None, contacts: None }
+        SceneInput { cell, solution: None, poses: None, roadmap: None, selection: None, hover: None, stale: false, layers: Layers::default(), progress: None, contacts: None, path_tolerance: 0.0 }
     }
 }
 
@@ -324,6 +328,37 @@ fn sample_joint_path(path: &[Joints]) -> Vec<Joints> {
     out
 }
 
+/// `points` with the points dropped that lie within `tolerance` of the polyline through
+/// the rest (Douglas–Peucker; the ends always stay). A tolerance of 0 or less keeps all.
+pub fn simplified(points: &[Vec3], tolerance: f32) -> Vec<Vec3> {
+    if !(tolerance > 0.0) || points.len() < 3 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; points.len()];
+    keep[0] = true;
+    keep[points.len() - 1] = true;
+    let mut spans = vec![(0, points.len() - 1)];
+    while let Some((a, b)) = spans.pop() {
+        let (pa, pb) = (points[a], points[b]);
+        let far = (a + 1..b).map(|i| (i, distance_to_segment(points[i], pa, pb))).max_by(|x, y| x.1.total_cmp(&y.1));
+        if let Some((i, d)) = far {
+            if d > tolerance {
+                keep[i] = true;
+                spans.push((a, i));
+                spans.push((i, b));
+            }
+        }
+    }
+    points.iter().zip(&keep).filter(|(_, &k)| k).map(|(p, _)| *p).collect()
+}
+
+/// Distance from `p` to the segment `a`–`b`.
+fn distance_to_segment(p: Vec3, a: Vec3, b: Vec3) -> f32 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 { ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+    (a + ab * t).distance(p)
+}
+
 /// Builds the scene of `input`.
 pub fn build_scene(input: &SceneInput<'_>) -> Scene {
     let mut scene = Scene { bounds: Bounds::EMPTY, ..Scene::default() };
@@ -361,7 +396,8 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
         add_roadmap(&mut scene, rm);
     }
     if input.layers.grid {
-        add_floor(&mut scene);
+        let bounds = scene.bounds;
+        add_floor(&mut scene, bounds);
     }
     scene
 }
@@ -567,13 +603,17 @@ fn add_solution(scene: &mut Scene, cell: &Cell, sol: &Solution, input: &SceneInp
         let tcp = |q: &Joints| to_vec3(robot.tcp_in_world(q).translation);
         if input.layers.tours {
             let joints: Vec<Joints> = rp.path.iter().map(|p| p.joints).collect();
-            let pts: Vec<Vec3> = sample_joint_path(&joints).iter().map(tcp).collect();
+            let drawn = |path: &[Joints]| simplified(&sample_joint_path(path).iter().map(tcp).collect::<Vec<Vec3>>(), input.path_tolerance);
+            let pts = drawn(&joints);
             match input.progress.and_then(|p| p.travelled.get(r)) {
                 // A film frame: the whole tour faint, the stretch travelled bold.
                 Some(done) => {
                     scene.add_polyline(&pts, 1.2, rgba(palette::shade(color, 1.6), 1.0));
-                    let done: Vec<Vec3> = sample_joint_path(done).iter().map(tcp).collect();
+                    let done = drawn(done);
+                    let from = scene.lines.len();
                     scene.add_polyline(&done, 3.0, rgba(color, 1.0));
+                    // In front of the faint tour it runs along (their chords differ).
+                    scene.lines[from..].iter_mut().for_each(|l| l.depth_bias = 1.0);
                 }
                 None => scene.add_polyline(&pts, if input.stale { 1.5 } else { 2.5 }, rgba(color, 1.0)),
             }
@@ -604,10 +644,17 @@ fn add_roadmap(scene: &mut Scene, rm: &RoadmapView) {
 /// The most grid lines drawn along one side of the floor.
 const MAX_GRID_LINES: f32 = 400.0;
 
-/// The floor: a thin slab under the cell (1 m beyond its content) and a 0.5 m grid
-/// (whole metres stronger), plus the world axes at the origin.
-fn add_floor(scene: &mut Scene) {
-    let b = scene.bounds;
+/// A scene of the floor alone under content within `bounds` (see [`add_floor`]).
+pub fn floor_scene(bounds: Bounds) -> Scene {
+    let mut scene = Scene { bounds: Bounds::EMPTY, ..Scene::default() };
+    add_floor(&mut scene, bounds);
+    scene
+}
+
+/// Adds the floor under content within `bounds`: a thin slab 1 m beyond it and a 0.5 m
+/// grid (whole metres stronger), plus the world axes at the origin.
+pub fn add_floor(scene: &mut Scene, bounds: Bounds) {
+    let b = bounds;
     let sane = !b.is_empty() && b.min.is_finite() && b.max.is_finite();
     let (lo, hi) = if sane { (b.min, b.max) } else { (Vec3::splat(-2.0), Vec3::splat(2.0)) };
     // 0.5 m squares, coarser by tens for huge cells: at most MAX_GRID_LINES a side.
@@ -638,4 +685,31 @@ fn add_floor(scene: &mut Scene) {
     // Axis cross at the origin: X red, Y green.
     scene.lines.push(LineInstance { a: [0.0, 0.0, 0.0], width: 2.5, b: [0.5, 0.0, 0.0], depth_bias: 1.0, color: [0.8, 0.05, 0.05, 1.0] });
     scene.lines.push(LineInstance { a: [0.0, 0.0, 0.0], width: 2.5, b: [0.0, 0.5, 0.0], depth_bias: 1.0, color: [0.05, 0.6, 0.05, 1.0] });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn simplified_paths_keep_their_ends_and_stay_within_the_tolerance() {
+        // A straight run of points is two.
+        let line: Vec<Vec3> = (0..50).map(|i| Vec3::new(i as f32 * 0.01, 0.0, 0.0)).collect();
+        assert_eq!(simplified(&line, 1e-4), vec![line[0], line[49]]);
+        // A wave: every dropped point lies within the tolerance of the kept polyline,
+        // and a tolerance above the wave's height keeps only the ends.
+        let wave: Vec<Vec3> = (0..200).map(|i| Vec3::new(i as f32 * 0.01, (i as f32 * 0.1).sin() * 0.05, 0.0)).collect();
+        for tol in [0.001f32, 0.005, 0.02] {
+            let kept = simplified(&wave, tol);
+            assert!(kept.len() < wave.len() && kept.len() > 2, "{tol}: {}", kept.len());
+            assert_eq!((kept[0], kept[kept.len() - 1]), (wave[0], wave[199]));
+            for p in &wave {
+                let d = kept.windows(2).map(|w| distance_to_segment(*p, w[0], w[1])).fold(f32::INFINITY, f32::min);
+                assert!(d <= tol * 1.0001, "{tol}: {p} is {d} away");
+            }
+        }
+        assert_eq!(simplified(&wave, 1.0).len(), 2);
+        assert_eq!(simplified(&wave, 0.0), wave);
+        assert_eq!(simplified(&wave[..2], 1.0), wave[..2].to_vec());
+    }
 }

@@ -62,6 +62,73 @@ impl TriMesh {
     }
 }
 
+/// How a mesh's triangles face, for drawing only their front sides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Facing {
+    /// A closed surface, every triangle counter-clockwise seen from outside: its back
+    /// faces are never visible and need not be drawn.
+    Outward,
+    /// A closed surface wound the other way round (clockwise from outside).
+    Inward,
+    /// Open, or inconsistently wound: both sides must be drawn.
+    TwoSided,
+}
+
+impl TriMesh {
+    /// Whether the mesh is a closed, consistently wound surface, and which way round.
+    /// Vertices at the same position count as one (files repeat them per triangle).
+    /// Tolerant of what vertex clustering leaves: edges are judged by the positions
+    /// they join, and up to [`FACING_SLACK`] of them may be open or wound against their
+    /// neighbour (holes of that size show only as missing pixels at glancing angles).
+    pub fn facing(&self) -> Facing {
+        use std::collections::HashMap;
+        let mut id: HashMap<[u32; 3], u32> = HashMap::with_capacity(self.vertices.len());
+        let welded: Vec<u32> = self
+            .vertices
+            .iter()
+            .map(|v| {
+                let next = id.len() as u32;
+                *id.entry(v.map(|x| (x + 0.0).to_bits())).or_insert(next)
+            })
+            .collect();
+        // Undirected edge → (times traversed low → high, times high → low).
+        let mut edges: HashMap<(u32, u32), (u32, u32)> = HashMap::with_capacity(self.triangles.len() * 2);
+        let mut volume = 0.0f64;
+        for t in &self.triangles {
+            let w = t.map(|i| welded[i as usize]);
+            if w[0] == w[1] || w[1] == w[2] || w[0] == w[2] {
+                continue;
+            }
+            for k in 0..3 {
+                let (a, b) = (w[k], w[(k + 1) % 3]);
+                let e = edges.entry((a.min(b), a.max(b))).or_default();
+                if a < b {
+                    e.0 += 1;
+                } else {
+                    e.1 += 1;
+                }
+            }
+            let [a, b, c] = t.map(|i| self.vertices[i as usize].map(f64::from));
+            volume += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+        }
+        if edges.is_empty() {
+            return Facing::TwoSided;
+        }
+        let bad = edges.values().filter(|&&(f, b)| f != b).count();
+        if bad as f64 > FACING_SLACK * edges.len() as f64 {
+            Facing::TwoSided
+        } else if volume > 0.0 {
+            Facing::Outward
+        } else {
+            Facing::Inward
+        }
+    }
+}
+
+/// The share of a mesh's edges that may be open or inconsistently wound while
+/// [`TriMesh::facing`] still calls it closed.
+pub const FACING_SLACK: f64 = 0.02;
+
 impl TriMesh {
     /// A lighter copy for drawing: vertices snapped to a grid of `cell` metres (each
     /// occupied grid cell becomes one position, the mean of its vertices), triangles that
@@ -146,5 +213,54 @@ fn check_extension(path: &Path) -> Result<(), RobotError> {
         Ok(())
     } else {
         Err(RobotError::Mesh { path: path.to_path_buf(), message: format!("unsupported mesh format '.{ext}' (STL, COLLADA .dae and OBJ are supported)") })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unit cube's corners and its twelve triangles, counter-clockwise from outside.
+    fn cube() -> TriMesh {
+        let vertices = (0..8).map(|i| [(i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32]).collect();
+        let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        let triangles = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+        TriMesh { vertices, triangles }
+    }
+
+    #[test]
+    fn closed_meshes_are_told_from_open_and_inconsistent_ones() {
+        assert_eq!(cube().facing(), Facing::Outward);
+        let mut inward = cube();
+        inward.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+        assert_eq!(inward.facing(), Facing::Inward);
+        let mut open = cube();
+        open.triangles.truncate(10);
+        assert_eq!(open.facing(), Facing::TwoSided);
+        let mut mixed = cube();
+        mixed.triangles[3].swap(1, 2);
+        assert_eq!(mixed.facing(), Facing::TwoSided);
+        // Repeated vertices (one triple per triangle, as STL files have) are one.
+        let c = cube();
+        let soup = TriMesh { vertices: c.triangles.iter().flat_map(|t| t.map(|i| c.vertices[i as usize])).collect(), triangles: (0..12).map(|k| [3 * k, 3 * k + 1, 3 * k + 2]).collect() };
+        assert_eq!(soup.facing(), Facing::Outward);
+        assert_eq!(TriMesh::default().facing(), Facing::TwoSided);
+    }
+
+    #[test]
+    fn the_built_in_arms_are_closed_also_when_lightened() {
+        for name in ["fanuc-r2000ic-165f", "abb-irb2400-10"] {
+            let model = crate::robot::catalog::builtin(name).expect("loads").expect("built in");
+            for link in &model.links {
+                for g in &link.visual {
+                    if let crate::robot::Shape::Mesh(m) = &g.shape {
+                        assert_eq!(m.facing(), Facing::Outward, "{name} {}", link.name);
+                        for grid in [0.012, 0.027] {
+                            assert_eq!(m.clustered(grid).facing(), Facing::Outward, "{name} {} at {grid} m", link.name);
+                        }
+                    }
+                }
+            }
+        }
     }
 }

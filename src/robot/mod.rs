@@ -18,7 +18,7 @@ pub mod urdf;
 pub use collision::CollisionMeshes;
 pub use error::RobotError;
 pub use ik::{OpwParameters, OpwSolver};
-pub use mesh::TriMesh;
+pub use mesh::{Facing, TriMesh};
 
 use crate::geom::{Joints, Pose};
 use glam::{DMat3, DVec3};
