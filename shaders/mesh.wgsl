@@ -16,7 +16,8 @@ struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) color: vec4<f32>,
+    // One colour per instance: not interpolated.
+    @location(2) @interpolate(flat) color: vec4<f32>,
 };
 
 @vertex
@@ -46,7 +47,12 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let hemi = mix(ground, sky, n.z * 0.5 + 0.5);
     let key = max(dot(n, l), 0.0);
     let head = max(dot(n, to_eye), 0.0);
-    let spec = pow(max(dot(reflect(-l, n), to_eye), 0.0), 40.0) * 0.18;
+    // x⁴⁰ as x³² · x⁸ by squaring: pow() is exp2(log2) per pixel on a CPU renderer.
+    let x = max(dot(reflect(-l, n), to_eye), 0.0);
+    let x2 = x * x;
+    let x8 = x2 * x2 * x2 * x2;
+    let x32 = x8 * x8 * x8 * x8;
+    let spec = x32 * x8 * 0.18;
     let rgb = in.color.rgb * (0.32 * hemi + 0.50 * key + 0.28 * head) + vec3<f32>(spec);
     return vec4<f32>(rgb, in.color.a);
 }

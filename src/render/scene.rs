@@ -328,10 +328,28 @@ fn sample_joint_path(path: &[Joints]) -> Vec<Joints> {
     out
 }
 
+/// The part of the joint path `path` still ahead of a robot that has `travelled` (the
+/// path points passed, then its pose: [`Progress::travelled`]): its pose, then the path
+/// points not yet reached; `None` when `travelled` does not start along `path`.
+fn remaining(path: &[Joints], travelled: &[Joints]) -> Option<Vec<Joints>> {
+    let (now, passed) = travelled.split_last()?;
+    if passed.len() > path.len() || path[..passed.len()] != *passed {
+        return None;
+    }
+    let next = passed.len().min(path.len());
+    let mut rest = Vec::with_capacity(path.len() - next + 1);
+    // Standing on a path point: the path goes on from it.
+    if path.get(next) != Some(now) {
+        rest.push(*now);
+    }
+    rest.extend_from_slice(&path[next..]);
+    Some(rest)
+}
+
 /// `points` with the points dropped that lie within `tolerance` of the polyline through
 /// the rest (Douglas–Peucker; the ends always stay). A tolerance of 0 or less keeps all.
 pub fn simplified(points: &[Vec3], tolerance: f32) -> Vec<Vec3> {
-    if !(tolerance > 0.0) || points.len() < 3 {
+    if tolerance.is_nan() || tolerance <= 0.0 || points.len() < 3 {
         return points.to_vec();
     }
     let mut keep = vec![false; points.len()];
@@ -608,7 +626,10 @@ fn add_solution(scene: &mut Scene, cell: &Cell, sol: &Solution, input: &SceneInp
             match input.progress.and_then(|p| p.travelled.get(r)) {
                 // A film frame: the whole tour faint, the stretch travelled bold.
                 Some(done) => {
-                    scene.add_polyline(&pts, 1.2, rgba(palette::shade(color, 1.6), 1.0));
+                    // The faint part only ahead of the robot (the bold one covers the rest).
+                    let ahead = remaining(&joints, done);
+                    let faint = ahead.map_or(pts, |rest| drawn(&rest));
+                    scene.add_polyline(&faint, 1.2, rgba(palette::shade(color, 1.6), 1.0));
                     let done = drawn(done);
                     let from = scene.lines.len();
                     scene.add_polyline(&done, 3.0, rgba(color, 1.0));
@@ -690,6 +711,22 @@ pub fn add_floor(scene: &mut Scene, bounds: Bounds) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_path_ahead_starts_at_the_pose_and_skips_what_was_passed() {
+        let q = |x: f64| -> Joints { [x, 0.0, 0.0, 0.0, 0.0, 0.0] };
+        let path = [q(0.0), q(1.0), q(2.0), q(3.0)];
+        // Between points 1 and 2.
+        assert_eq!(remaining(&path, &[q(0.0), q(1.0), q(1.5)]), Some(vec![q(1.5), q(2.0), q(3.0)]));
+        // Standing on point 1 (welding there).
+        assert_eq!(remaining(&path, &[q(0.0), q(1.0)]), Some(vec![q(1.0), q(2.0), q(3.0)]));
+        // At the start, at the end.
+        assert_eq!(remaining(&path, &[q(0.0)]), Some(path.to_vec()));
+        assert_eq!(remaining(&path, &path), Some(vec![q(3.0)]));
+        // Not along this path.
+        assert_eq!(remaining(&path, &[q(9.0), q(1.0)]), None);
+        assert_eq!(remaining(&path, &[]), None);
+    }
 
     #[test]
     fn simplified_paths_keep_their_ends_and_stay_within_the_tolerance() {
