@@ -182,17 +182,18 @@ impl Film {
 
     /// Reads frame `k` back into `spare` and draws its caption.
     pub fn finish_frame(&self, gpu: &mut Headless, pending: Pending, k: usize, spare: Vec<u8>) -> Result<RgbaImage, RenderError> {
-        let mut img = gpu.finish(pending, spare)?;
-        self.painter.draw(&mut img, &self.caption(self.time_of(k)));
-        Ok(img)
+        self.finish_at(gpu, pending, self.time_of(k), spare)
     }
 
     /// The frame at cycle time `t` seen by `camera` (what `takt render --at` draws).
     pub fn frame_at(&self, gpu: &mut Headless, t: f64, camera: &OrbitCamera) -> Result<RgbaImage, RenderError> {
-        let t = t.clamp(0.0, self.timeline.cycle);
         let pending = self.submit_at(gpu, t, camera)?;
-        let mut img = gpu.finish(pending, Vec::new())?;
-        self.painter.draw(&mut img, &self.caption(t));
+        self.finish_at(gpu, pending, t, Vec::new())
+    }
+
+    fn finish_at(&self, gpu: &mut Headless, pending: Pending, t: f64, spare: Vec<u8>) -> Result<RgbaImage, RenderError> {
+        let mut img = gpu.finish(pending, spare)?;
+        self.painter.draw(&mut img, &self.caption(t.clamp(0.0, self.timeline.cycle)));
         Ok(img)
     }
 

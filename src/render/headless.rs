@@ -199,21 +199,32 @@ impl Headless {
         if self.renderer.samples() != 1 || self.adapter.backend == wgpu::Backend::Gl {
             return Ok(false);
         }
-        let [width, height] = size;
-        if width > self.max_size || height > self.max_size {
-            return Err(RenderError::TooLarge { width, height, max: self.max_size });
-        }
+        self.check_size(size)?;
         let target = RenderTarget::new(&self.device, COLOR_FORMAT, 1, size, self.view_formats);
         self.renderer.prepare(&self.device, &self.queue, scene, camera, size);
         let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("takt backdrop") });
         self.renderer.render_backdrop(&mut encoder, &target);
         let submission = self.queue.submit([encoder.finish()]);
-        self.device.poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: None }).map_err(|e| RenderError::Readback(e.to_string()))?;
-        if let Some(reason) = self.errors.lock().ok().and_then(|mut e| e.take()) {
-            return Err(RenderError::Failed { adapter: self.adapter.name.clone(), reason });
-        }
+        wait_for(&self.device, submission)?;
+        self.take_error()?;
         self.backdrop = Some(Backdrop { camera: *camera, size, target });
         Ok(true)
+    }
+
+    /// Refuses an image larger than the adapter supports.
+    fn check_size(&self, [width, height]: [u32; 2]) -> Result<(), RenderError> {
+        if width > self.max_size || height > self.max_size {
+            return Err(RenderError::TooLarge { width, height, max: self.max_size });
+        }
+        Ok(())
+    }
+
+    /// The first device error since the last call, as the error of this render.
+    fn take_error(&self) -> Result<(), RenderError> {
+        match self.errors.lock().ok().and_then(|mut e| e.take()) {
+            Some(reason) => Err(RenderError::Failed { adapter: self.adapter.name.clone(), reason }),
+            None => Ok(()),
+        }
     }
 
     /// Whether frames seen by `camera` at `size` start from the backdrop (their scenes
@@ -233,16 +244,14 @@ impl Headless {
     /// renderer's threads) while the caller reads back and uses the one before. A
     /// further submission waits for the oldest and drops it (its `finish` fails).
     pub fn submit(&mut self, scene: &Scene, camera: &OrbitCamera, size: [u32; 2]) -> Result<Pending, RenderError> {
+        self.check_size(size)?;
         let [width, height] = size;
-        if width > self.max_size || height > self.max_size {
-            return Err(RenderError::TooLarge { width, height, max: self.max_size });
-        }
         let index = self.next_slot;
         self.next_slot = (index + 1) % FRAMES_IN_FLIGHT;
         if let Some(slot) = &mut self.slots[index] {
             // A frame left uncollected: wait for it and release its mapping.
             if let Some(submission) = slot.in_flight.take() {
-                self.device.poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: None }).map_err(|e| RenderError::Readback(e.to_string()))?;
+                wait_for(&self.device, submission)?;
                 slot.readback.unmap();
             }
         }
@@ -290,7 +299,7 @@ impl Headless {
             Some(s) if s.generation == pending.generation && s.in_flight.is_some() => s,
             _ => return Err(RenderError::Readback("the frame was overtaken by later submissions before it was read back".into())),
         };
-        self.device.poll(wgpu::PollType::Wait { submission_index: Some(pending.submission), timeout: None }).map_err(|e| RenderError::Readback(e.to_string()))?;
+        wait_for(&self.device, pending.submission)?;
         pending.mapped.recv().map_err(|e| RenderError::Readback(e.to_string()))?.map_err(|e| RenderError::Readback(e.to_string()))?;
         slot.in_flight = None;
         let row = width as usize * 4;
@@ -305,11 +314,14 @@ impl Headless {
             }
         }
         slot.readback.unmap();
-        if let Some(reason) = self.errors.lock().ok().and_then(|mut e| e.take()) {
-            return Err(RenderError::Failed { adapter: self.adapter.name.clone(), reason });
-        }
+        self.take_error()?;
         image::RgbaImage::from_raw(width, height, pixels).ok_or_else(|| RenderError::Readback("image buffer has the wrong length".into()))
     }
+}
+
+/// Blocks until `submission` has run on `device` (and its map callbacks have fired).
+fn wait_for(device: &wgpu::Device, submission: wgpu::SubmissionIndex) -> Result<(), RenderError> {
+    device.poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: None }).map(|_| ()).map_err(|e| RenderError::Readback(e.to_string()))
 }
 
 /// Installs a handler for `device`'s uncaptured errors that keeps the first one (instead
