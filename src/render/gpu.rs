@@ -200,9 +200,10 @@ struct MeshLayer {
     sorted: Vec<MeshInstance>,
 }
 
-/// Whether `m` mirrors (its linear part has a negative determinant).
+/// Whether `m` mirrors (a negative determinant: the model matrix is affine, so that of
+/// its linear part).
 fn mirrors(m: &MeshInstance) -> bool {
-    glam::Mat3::from_cols_array_2d(&[m.model[0][..3].try_into().expect("3"), m.model[1][..3].try_into().expect("3"), m.model[2][..3].try_into().expect("3")]).determinant() < 0.0
+    glam::Mat4::from_cols_array_2d(&m.model).determinant() < 0.0
 }
 
 impl MeshLayer {
@@ -584,6 +585,13 @@ mod tests {
         assert_eq!(std::mem::size_of::<LineInstance>(), 3 * 16);
         assert_eq!(std::mem::size_of::<PointInstance>(), 2 * 16);
         assert_eq!(std::mem::size_of::<Vertex>(), 24);
+    }
+
+    #[test]
+    fn mirrored_instances_are_told_apart() {
+        let turned = glam::Mat4::from_scale_rotation_translation(glam::Vec3::new(2.0, 1.0, 0.5), glam::Quat::from_rotation_z(2.0), glam::Vec3::new(3.0, -1.0, 2.0));
+        assert!(!mirrors(&MeshInstance::new(turned, [1.0; 4])));
+        assert!(mirrors(&MeshInstance::new(turned * glam::Mat4::from_scale(glam::Vec3::new(1.0, -1.0, 1.0)), [1.0; 4])));
     }
 
     #[test]
