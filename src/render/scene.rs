@@ -348,7 +348,7 @@ fn remaining(path: &[Joints], travelled: &[Joints]) -> Option<Vec<Joints>> {
 
 /// `points` with the points dropped that lie within `tolerance` of the polyline through
 /// the rest (Douglas–Peucker; the ends always stay). A tolerance of 0 or less keeps all.
-pub fn simplified(points: &[Vec3], tolerance: f32) -> Vec<Vec3> {
+fn simplified(points: &[Vec3], tolerance: f32) -> Vec<Vec3> {
     if tolerance.is_nan() || tolerance <= 0.0 || points.len() < 3 {
         return points.to_vec();
     }
@@ -622,13 +622,11 @@ fn add_solution(scene: &mut Scene, cell: &Cell, sol: &Solution, input: &SceneInp
         if input.layers.tours {
             let joints: Vec<Joints> = rp.path.iter().map(|p| p.joints).collect();
             let drawn = |path: &[Joints]| simplified(&sample_joint_path(path).iter().map(tcp).collect::<Vec<Vec3>>(), input.path_tolerance);
-            let pts = drawn(&joints);
             match input.progress.and_then(|p| p.travelled.get(r)) {
                 // A film frame: the whole tour faint, the stretch travelled bold.
                 Some(done) => {
                     // The faint part only ahead of the robot (the bold one covers the rest).
-                    let ahead = remaining(&joints, done);
-                    let faint = ahead.map_or(pts, |rest| drawn(&rest));
+                    let faint = drawn(remaining(&joints, done).as_deref().unwrap_or(&joints));
                     scene.add_polyline(&faint, 1.2, rgba(palette::shade(color, 1.6), 1.0));
                     let done = drawn(done);
                     let from = scene.lines.len();
@@ -636,7 +634,7 @@ fn add_solution(scene: &mut Scene, cell: &Cell, sol: &Solution, input: &SceneInp
                     // In front of the faint tour it runs along (their chords differ).
                     scene.lines[from..].iter_mut().for_each(|l| l.depth_bias = 1.0);
                 }
-                None => scene.add_polyline(&pts, if input.stale { 1.5 } else { 2.5 }, rgba(color, 1.0)),
+                None => scene.add_polyline(&drawn(&joints), if input.stale { 1.5 } else { 2.5 }, rgba(color, 1.0)),
             }
         }
         if input.layers.vias {
