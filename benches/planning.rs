@@ -1,6 +1,6 @@
 //! Profiling runs of the planner's hot paths, printed as tables (they were ignored
 //! tests): `cargo bench --bench planning [-- NAME]`, NAME one of `config_checks`,
-//! `prm_7000`, `queries` (all when left out). Release profile; one core unless said.
+//! `prm_7000`, `queries`, `swept` (all when left out). Release profile; one core unless said.
 //! Figures from them are in README.md ("Collision checking") and
 //! `benches/results/prm_7000.md`.
 
@@ -13,7 +13,7 @@ use takt::geom::{Joints, Pose};
 use takt::solve::plan::{bench_prm, EdgeState, QueryLimits, Roadmap, RoadmapParams};
 
 fn main() {
-    let runs: [(&str, fn()); 3] = [("config_checks", config_checks), ("prm_7000", prm_7000), ("queries", queries)];
+    let runs: [(&str, fn()); 4] = [("config_checks", config_checks), ("prm_7000", prm_7000), ("queries", queries), ("swept", swept)];
     // cargo passes `--bench`; any other argument picks runs by name.
     let wanted: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
     for (name, run) in runs {
@@ -189,5 +189,49 @@ fn queries() {
         secs * 1e3 / n as f64,
         map.node_count(),
         map.edge_count() - map.edges_in_state(EdgeState::Unknown)
+    );
+}
+
+/// Robot–robot swept queries ([`World::segments_conflict`]) between the paths of the
+/// README's p4 solution: every pair of path elements (segments and standing points) of
+/// the neighbour pairs R1–R2, R2–R3, R4–R5 and R5–R6 at the cell's safety margin, one
+/// core; pairs per second, split by verdict.
+fn swept() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let cell = Cell::load(root.join("assets/cells/p4.cell.json")).unwrap();
+    let sol = takt::solution::Solution::load(&root.join("assets/readme/p4.solution.json")).unwrap();
+    let world = World::for_planning_alone(&cell).unwrap();
+    let margin = world.safety_margin();
+    let elements = |r: usize| -> Vec<(Joints, Joints)> {
+        let p: Vec<Joints> = sol.robots[r].path.iter().map(|x| x.joints).collect();
+        (0..2 * p.len() - 1).map(|e| if e % 2 == 0 { (p[e / 2], p[e / 2]) } else { (p[e / 2], p[e / 2 + 1]) }).collect()
+    };
+    let (mut pairs, mut hits, mut secs_clear, mut secs_hit, mut n_clear) = (0usize, 0usize, 0.0f64, 0.0f64, 0usize);
+    for (a, b) in [(0, 1), (1, 2), (3, 4), (4, 5)] {
+        let (ea, eb) = (elements(a), elements(b));
+        for x in &ea {
+            for y in &eb {
+                let t = Instant::now();
+                let hit = world.segments_conflict(a, &x.0, &x.1, b, &y.0, &y.1, margin).is_some();
+                let dt = t.elapsed().as_secs_f64();
+                pairs += 1;
+                if hit {
+                    hits += 1;
+                    secs_hit += dt;
+                } else {
+                    n_clear += 1;
+                    secs_clear += dt;
+                }
+            }
+        }
+    }
+    let all = secs_clear + secs_hit;
+    println!(
+        "{pairs} element pairs of 4 neighbour pairs in {all:.2} s: {:.0} pairs/s; {n_clear} proven clear ({:.0}/s, {:.1} µs each), {hits} in conflict ({:.0}/s, {:.1} µs each)",
+        pairs as f64 / all,
+        n_clear as f64 / secs_clear,
+        secs_clear * 1e6 / n_clear.max(1) as f64,
+        hits as f64 / secs_hit,
+        secs_hit * 1e6 / hits.max(1) as f64
     );
 }

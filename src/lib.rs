@@ -13,6 +13,7 @@ pub mod check;
 pub mod cli;
 pub mod collide;
 pub mod export;
+mod fast_hash;
 mod fixed_array;
 pub mod fuzzing;
 pub mod geom;

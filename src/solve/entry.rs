@@ -69,8 +69,8 @@ pub fn plan_and_coordinate(
         outcome = pipeline::resume(problem, world, planner, weights, stop, opts, &rest, outcome, plan).map_err(|e| e.to_string())?;
     }
     if mode == Coordination::Aware && outcome.collision_free() {
-        let frugal = planner.frugal(stop.deadline);
-        let input = SearchInput { cell, world, planner: &frugal, weights, opts, popts, build };
+        let bounded = planner.bounded(stop.deadline);
+        let input = SearchInput { cell, world, planner: &bounded, weights, opts, popts, build };
         let aware = aware_search(&input, problem, outcome, stop)?;
         let cycle_alone = build(problem, &aware.outcome).cycle_time;
         return Ok(Coordinated { outcome: aware.outcome, solution: aware.solution, coord: aware.report, cycle_alone, search: Some(aware.search) });

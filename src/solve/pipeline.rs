@@ -43,9 +43,9 @@ impl EdgePlanner for super::plan::Planner<'_> {
     }
 }
 
-impl EdgePlanner for super::plan::Frugal<'_, '_> {
+impl EdgePlanner for super::plan::Bounded<'_, '_> {
     fn plan(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2]) -> Option<(Vec<Joints>, f64)> {
-        super::plan::Frugal::plan(self, robot, a, b, exempt).found()
+        super::plan::Bounded::plan(self, robot, a, b, exempt).found()
     }
 }
 

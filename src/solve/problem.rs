@@ -10,10 +10,10 @@
 
 use super::instance::{Instance, NodeCost, NodeId, Vehicle};
 use crate::cell::Cell;
+use crate::fast_hash::FastMap;
 use crate::geom::Joints;
 use crate::motion::MotionModel;
 use rayon::prelude::*;
-use std::collections::HashMap;
 
 /// Neighbour-list length of the local search.
 const NEIGHBOURS: usize = 30;
@@ -25,7 +25,10 @@ pub struct RobotCosts {
     models: Vec<MotionModel>,
     /// `configs[r][node]`: the joint vector of each node of robot `r` (node 0 = home).
     configs: Vec<Vec<Joints>>,
-    overrides: Vec<HashMap<(NodeId, NodeId), f64>>,
+    overrides: Vec<FastMap<(NodeId, NodeId), f64>>,
+    /// `touched[r][node]`: the node is an end of some overridden edge (empty: none), so
+    /// the solver's cost lookups skip the map for every edge that cannot be in it.
+    touched: Vec<Vec<bool>>,
     /// `penalties[r]`: extra cost of every edge into or out of a node (empty: none; see
     /// [`RobotCosts::penalise`]).
     penalties: Vec<Vec<f64>>,
@@ -48,6 +51,12 @@ impl RobotCosts {
     /// Replaces the cost of the edge `a ↔ b` of robot `r` (both directions).
     pub fn set_override(&mut self, r: usize, a: NodeId, b: NodeId, cost: f64) {
         self.overrides[r].insert((a.min(b), a.max(b)), cost);
+        let t = &mut self.touched[r];
+        if t.is_empty() {
+            t.resize(self.configs[r].len(), false);
+        }
+        t[a as usize] = true;
+        t[b as usize] = true;
     }
 
     /// Adds `cost` to every edge of robot `r` that starts or ends at node `n` (on top of
@@ -92,9 +101,9 @@ impl NodeCost for RobotCosts {
     fn cost(&self, v: usize, a: NodeId, b: NodeId) -> f64 {
         let p = &self.penalties[v];
         let extra = if p.is_empty() { 0.0 } else { p[a as usize] + p[b as usize] };
-        let o = &self.overrides[v];
-        if !o.is_empty() {
-            if let Some(&t) = o.get(&(a.min(b), a.max(b))) {
+        let touched = &self.touched[v];
+        if !touched.is_empty() && touched[a as usize] && touched[b as usize] {
+            if let Some(&t) = self.overrides[v].get(&(a.min(b), a.max(b))) {
                 return t + extra;
             }
         }
@@ -207,7 +216,14 @@ impl Problem {
             return Err(ProblemError::Unreachable(unreachable));
         }
         let models = cell.robots.iter().map(|r| MotionModel::new(kind, &r.model)).collect();
-        let costs = RobotCosts { models, configs, overrides: vec![HashMap::new(); cell.robots.len()], penalties: vec![Vec::new(); cell.robots.len()], offsets: vec![0.0; cell.robots.len()] };
+        let costs = RobotCosts {
+            models,
+            configs,
+            overrides: vec![FastMap::default(); cell.robots.len()],
+            touched: vec![Vec::new(); cell.robots.len()],
+            penalties: vec![Vec::new(); cell.robots.len()],
+            offsets: vec![0.0; cell.robots.len()],
+        };
         let names = cell.targets.iter().map(|t| t.id.clone()).collect();
         let service = cell.targets.iter().map(|t| t.process_time).collect();
         let positions: Vec<glam::DVec3> = cell.targets.iter().map(|t| t.pose.translation).collect();

@@ -10,9 +10,9 @@
 //! anything else is already proven clear).
 
 use crate::collide::World;
+use crate::fast_hash::FastMap;
 use crate::geom::Joints;
 use rayon::prelude::*;
-use std::collections::HashMap;
 use std::sync::Mutex;
 
 /// The exact key of one swept query: the two robots and the bits of the four joint
@@ -26,7 +26,7 @@ type QueryKey = (usize, usize, [u64; 12], [u64; 12]);
 /// the new pairs are queried.
 #[derive(Debug, Default)]
 pub struct ConflictMemo {
-    answers: Mutex<HashMap<QueryKey, bool>>,
+    answers: Mutex<FastMap<QueryKey, bool>>,
 }
 
 impl ConflictMemo {
@@ -103,6 +103,21 @@ impl PathView<'_> {
     }
 }
 
+/// Can robot `a.0` somewhere on its joint segment `a.1` and robot `b.0` on `b.1` come
+/// within `margin` at some relative timing ([`World::segments_conflict`]), answered from
+/// `memo` when it holds the query (and remembered there).
+pub fn spans_conflict(world: &World, a: (usize, (&Joints, &Joints)), b: (usize, (&Joints, &Joints)), margin: f64, memo: Option<&ConflictMemo>) -> bool {
+    let ((ra, (a0, a1)), (rb, (b0, b1))) = (a, b);
+    let Some(memo) = memo else { return world.segments_conflict(ra, a0, a1, rb, b0, b1, margin).is_some() };
+    let k = query_key(ra, (a0, a1), rb, (b0, b1));
+    if let Some(v) = memo.get(&k) {
+        return v;
+    }
+    let v = world.segments_conflict(ra, a0, a1, rb, b0, b1, margin).is_some();
+    memo.insert(k, v);
+    v
+}
+
 /// Every conflicting pair `(element of a, element of b)` of two robots' paths, sorted,
 /// at `margin` (metres).
 pub fn conflicts(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64) -> Vec<(usize, usize)> {
@@ -113,18 +128,7 @@ pub fn conflicts(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64) -
 /// new ones (one memo per world and margin).
 pub fn conflicts_memo(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64, memo: Option<&ConflictMemo>) -> Vec<(usize, usize)> {
     let (na, nb) = (a.elements(), b.elements());
-    let test = |x: usize, y: usize| {
-        let (a0, a1) = a.span(x);
-        let (b0, b1) = b.span(y);
-        let Some(memo) = memo else { return world.segments_conflict(a.robot, a0, a1, b.robot, b0, b1, margin).is_some() };
-        let k = query_key(a.robot, (a0, a1), b.robot, (b0, b1));
-        if let Some(v) = memo.get(&k) {
-            return v;
-        }
-        let v = world.segments_conflict(a.robot, a0, a1, b.robot, b0, b1, margin).is_some();
-        memo.insert(k, v);
-        v
-    };
+    let test = |x: usize, y: usize| spans_conflict(world, (a.robot, a.span(x)), (b.robot, b.span(y)), margin, memo);
     // Segment × segment.
     let seg_pairs: Vec<(usize, usize)> = (0..na).filter(|x| x % 2 == 1).flat_map(|x| (0..nb).filter(|y| y % 2 == 1).map(move |y| (x, y))).collect();
     let seg_hits: Vec<(usize, usize)> = seg_pairs.into_par_iter().filter(|&(x, y)| test(x, y)).collect();

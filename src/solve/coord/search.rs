@@ -3,16 +3,22 @@
 //! waiting, every candidate judged by its coordinated objective (busy times with the
 //! planned waits, α·Σ + β·max):
 //!
-//! - **change a waiting robot's tour without changing its targets**: reversed (same
-//!   motion time, no new edge) or started at another target (three new edges, planned
-//!   on the roadmap as it is): the conflicting stretches come at other times, so the
-//!   zones fall elsewhere on the shared clock; the best change per robot is kept;
+//! - **change a robot's tour without changing its targets** — the robots that wait,
+//!   most waiting first, then the robots they are in conflict with: reversed (same
+//!   motion time, no new edge) or started at another target (three new edges): the
+//!   conflicting stretches come at other times, so the zones fall elsewhere on the
+//!   shared clock; the best change per robot is kept;
+//! - **another configuration** of a target whose standing pose reaches into a
+//!   neighbour's motion: the configurations with the least added motion are tested
+//!   against every element of the neighbours' paths it conflicts with, and the ones
+//!   standing clear of more of them are planned (two new edges) and judged;
 //! - **take a target from a robot** whose standing pose at it reaches into a neighbour's
 //!   motion (scored by the share of the neighbour's path elements it conflicts with),
 //!   give it to another robot that can do it (cheapest insertion), re-solve from there
-//!   for a short budget with the edges decided so far kept, plan the new edges, and
-//!   coordinate again.
+//!   for a short budget with the edges decided so far kept (and a few short repair
+//!   rounds where a new edge cannot be planned), and coordinate again.
 //!
+//! New edges are planned by the pipeline's planner under the search's deadline.
 //! A candidate is kept only when its objective is lower and it leaves no conflict
 //! unresolved and no segment unplanned; otherwise the problem is restored (edges
 //! decided on the way stay decided: their costs are true). The swept queries of every
@@ -20,16 +26,18 @@
 //! queried. Every solution it returns is coordinated by [`coordinate_memo`], so it
 //! keeps the safety and deadlock rules of the module docs.
 
+use super::conflicts::{spans_conflict, PathView};
 use super::{coordinate_memo, ConflictMemo, CoordReport, Coordination, Effort};
 use crate::cell::Cell;
 use crate::collide::World;
 use crate::solution::{PointKind, Solution};
 use crate::solve::eval::Weights;
 use crate::solve::instance::{NodeCost, NodeId, Plan};
-use crate::solve::pipeline::{decide_edges, failed_edges, resume, EdgePlanner, PipelineOptions, PipelineResult};
+use crate::solve::pipeline::{decide_edges, failed_edges, resume, EdgePlanner, PipelineOptions, PipelineResult, UNPLANNABLE_COST};
 use crate::solve::problem::Problem;
 use crate::solve::sequence::SolverOptions;
 use crate::solve::stop::Stop;
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// Most candidate changes one search evaluates when it runs without a deadline
@@ -44,6 +52,17 @@ const MAX_STEP_SECONDS: f64 = 3.0;
 /// neighbour's path elements in conflict) of a target moved in a batch.
 const BATCH_MAX: usize = 12;
 const BATCH_MIN_SCORE: f64 = 0.1;
+
+/// Most intrusive targets per round whose other configurations are tried, the
+/// configurations (least added motion) whose standing pose is tested against the
+/// neighbours, and the clearer ones planned and judged per target.
+const CONFIG_TARGETS: usize = 6;
+const CONFIG_CANDIDATES: usize = 24;
+const CONFIG_TRIES: usize = 3;
+
+/// Repair rounds of a re-solve (after targets changed robots) whose plan has an edge the
+/// roadmap cannot give.
+const RESOLVE_REPAIR_ROUNDS: usize = 3;
 
 /// Seconds left before `stop`'s deadline (infinite without one); `None` when cancelled.
 fn time_left(stop: &Stop) -> Option<f64> {
@@ -108,50 +127,61 @@ fn score(solution: &Solution, report: &CoordReport, outcome: &PipelineResult) ->
 /// without a deadline, [`MAX_EVALUATIONS`] candidates. `problem` ends as the kept
 /// plan's problem (targets taken from robots stay taken).
 pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Problem, outcome: PipelineResult, stop: &Stop) -> Result<Aware, String> {
-    let memo = ConflictMemo::new();
-    let evaluate = |problem: &Problem, outcome: &PipelineResult| -> Result<(Solution, CoordReport), String> {
-        let mut s = (input.build)(problem, outcome);
-        let r = coordinate_memo(input.cell, input.world, &mut s, Coordination::Aware, Some(&memo), Effort::Quick)?;
-        Ok((s, r))
-    };
+    let memo = &ConflictMemo::new();
+    let evaluate = |problem: &Problem, outcome: &PipelineResult| coordinated(input, problem, outcome, memo);
     let (solution, report) = evaluate(problem, &outcome)?;
-    let mut search = SearchReport { evaluations: 1, start_objective: solution.objective, start_cycle: solution.cycle_time, kept: Vec::new() };
+    let mut search = SearchReport { evaluations: 0, start_objective: solution.objective, start_cycle: solution.cycle_time, kept: Vec::new() };
     let mut best = Aware { solution, report, outcome, search: SearchReport::default() };
     let out_of_budget = |n: usize| stop.cancelled() || stop.deadline.map_or(n >= MAX_EVALUATIONS, |d| Instant::now() >= d);
     let ordered = stop.deadline.is_none();
+    let mut trial = Trial { evaluate: &evaluate, out_of_budget: &out_of_budget, ordered, evaluations: 1 };
     let mut tried: Vec<Vec<(usize, usize)>> = Vec::new();
+    // (robot, target, configuration) changes judged once: the rest of the plan rarely
+    // changes enough between rounds to make a rejected one worth another plan.
+    let mut tried_configurations: std::collections::HashSet<(usize, usize, NodeId)> = std::collections::HashSet::new();
     'search: loop {
         let mut improved = false;
-        // Tour changes of the robots that wait, most waiting first: reversed (no new
-        // edge) and started at another target (three new edges each).
-        let mut waiting: Vec<(usize, f64)> = best.solution.robots.iter().enumerate().map(|(r, rp)| (r, rp.path.iter().map(|p| p.wait).sum::<f64>())).filter(|&(_, w)| w > 0.0).collect();
-        waiting.sort_by(|a, b| b.1.total_cmp(&a.1));
-        for &(r, _) in &waiting {
+        // Tour changes of the robots that wait, most waiting first, then of the robots
+        // they share conflicts with (whose stretches decide when the zones are free):
+        // reversed (no new edge) and started at another target (three new edges each).
+        for r in tour_change_order(&best) {
             let n = best.outcome.result.plan.routes[r].nodes.len();
             let mut changes: Vec<TourChange> = Vec::new();
             if n >= 2 {
                 changes.push(TourChange::Reverse);
             }
             changes.extend((1..n).map(TourChange::StartAt));
-            let mut best_change: Option<(TourChange, Solution, CoordReport, PipelineResult)> = None;
-            for change in changes {
-                if out_of_budget(search.evaluations) {
-                    break 'search;
-                }
+            let plans = changes.into_iter().map(|change| {
                 let mut plan = best.outcome.result.plan.clone();
                 change.apply(&mut plan.routes[r]);
-                let Some(cand) = with_plan(problem, input, &mut best.outcome, plan, ordered) else { continue };
-                let (s, rep) = evaluate(problem, &cand)?;
-                search.evaluations += 1;
-                let bar = best_change.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(_, s, rep, o)| score(s, rep, o));
-                if score(&s, &rep, &cand) < bar {
-                    best_change = Some((change, s, rep, cand));
-                }
+                (change.describe(&input.cell.robots[r].name), plan)
+            });
+            let plans: Vec<(String, Plan)> = plans.collect();
+            let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
+            improved |= better;
+            if exhausted {
+                break 'search;
             }
-            if let Some((change, s, rep, cand)) = best_change {
-                search.kept.push(change.describe(&input.cell.robots[r].name));
-                best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
-                improved = true;
+        }
+        // Other configurations of the targets whose standing pose reaches into a
+        // neighbour's motion: those clear of more of the neighbour's path elements.
+        let ranked: Vec<((usize, usize), f64)> = intrusive_targets(input.cell, problem, &best);
+        for &((r, t), _) in ranked.iter().take(CONFIG_TARGETS) {
+            let Some(k) = best.outcome.result.plan.routes[r].clusters.iter().position(|&c| c as usize == t) else { continue };
+            let label = format!("{} on {}: another configuration", input.cell.targets[t].id, input.cell.robots[r].name);
+            let plans: Vec<(String, Plan)> = clearer_configurations(input, problem, &best, r, k, memo)
+                .into_iter()
+                .filter(|&n| tried_configurations.insert((r, t, n)))
+                .map(|n| {
+                    let mut plan = best.outcome.result.plan.clone();
+                    plan.routes[r].nodes[k] = n;
+                    (label.clone(), plan)
+                })
+                .collect();
+            let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
+            improved |= better;
+            if exhausted {
+                break 'search;
             }
         }
         // Then targets that reach into a neighbour's motion go elsewhere: first every
@@ -169,7 +199,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
         let moves = if batch.len() > 1 && !tried.contains(&batch) { batch } else { single };
         tried.push(moves.clone());
         let Some(left) = time_left(stop) else { break };
-        if left < MIN_STEP_SECONDS || out_of_budget(search.evaluations) {
+        if left < MIN_STEP_SECONDS || out_of_budget(trial.evaluations) {
             break;
         }
         let Some(initial) = moves.iter().try_fold(best.outcome.result.plan.clone(), |plan, &(r, t)| reassign(problem, &plan, r, t)) else { continue };
@@ -178,11 +208,11 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
         // Without a deadline (an iteration-limited run) the re-solve is limited by
         // iterations only, so that the run is reproducible.
         let step_stop = stop.part(stop.deadline.map(|_| step));
-        // A candidate that cannot be planned is dropped, not repaired.
-        let popts = PipelineOptions { seconds: step, repair_rounds: 0, ..input.popts.clone() };
+        // An edge the roadmap cannot give is steered around in short repair rounds.
+        let popts = PipelineOptions { seconds: step, repair_rounds: RESOLVE_REPAIR_ROUNDS, ..input.popts.clone() };
         let cand = resume(problem, input.world, input.planner, input.weights, &step_stop, input.opts, &popts, best.outcome.clone(), initial).map_err(|e| e.to_string())?;
         let (s, rep) = evaluate(problem, &cand)?;
-        search.evaluations += 1;
+        trial.evaluations += 1;
         if score(&s, &rep, &cand) < score(&best.solution, &best.report, &best.outcome) {
             for &(r, t) in &moves {
                 let to = owner(&cand.result.plan, t).map_or("?", |o| input.cell.robots[o].name.as_str());
@@ -202,13 +232,146 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     // The kept plan's acquire points and priority chosen with the thorough effort
     // (its paths stay; every query is in the memo).
     let mut polished = best.solution.clone();
-    let report = coordinate_memo(input.cell, input.world, &mut polished, Coordination::Aware, Some(&memo), Effort::Thorough)?;
+    let report = coordinate_memo(input.cell, input.world, &mut polished, Coordination::Aware, Some(memo), Effort::Thorough)?;
     if polished.objective < best.solution.objective {
         best.solution = polished;
         best.report = report;
     }
+    search.evaluations = trial.evaluations;
     best.search = search;
     Ok(best)
+}
+
+/// The solution of a pipeline state, coordinated under `aware` with the quick effort
+/// (swept queries through `memo`), and its coordination report.
+fn coordinated<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &Problem, outcome: &PipelineResult, memo: &ConflictMemo) -> Result<(Solution, CoordReport), String> {
+    let mut s = (input.build)(problem, outcome);
+    let r = coordinate_memo(input.cell, input.world, &mut s, Coordination::Aware, Some(memo), Effort::Quick)?;
+    Ok((s, r))
+}
+
+/// A pipeline state's coordinated solution and report (see `coordinated`).
+type Evaluate<'a> = dyn Fn(&Problem, &PipelineResult) -> Result<(Solution, CoordReport), String> + 'a;
+
+/// How the candidates of one search are judged: the evaluation (coordinated solution of
+/// a pipeline state), the budget, whether edges are decided in order, the count so far.
+struct Trial<'a> {
+    evaluate: &'a Evaluate<'a>,
+    out_of_budget: &'a dyn Fn(usize) -> bool,
+    ordered: bool,
+    evaluations: usize,
+}
+
+/// Replaces `best` by the best of `plans` (labelled; the label goes to `kept`) when it
+/// beats `best`. Returns whether it did and whether the budget ran out before every plan
+/// was judged. Planning a candidate's new edges adds them to `best`'s decided edges
+/// whatever comes of it; a plan with an edge that cannot be planned is skipped.
+fn keep_best_of<P: EdgePlanner>(
+    problem: &mut Problem,
+    input: &SearchInput<'_, P>,
+    best: &mut Aware,
+    kept: &mut Vec<String>,
+    plans: Vec<(String, Plan)>,
+    trial: &mut Trial<'_>,
+) -> Result<(bool, bool), String> {
+    let mut found: Option<(String, Aware)> = None;
+    let mut exhausted = false;
+    for (label, plan) in plans {
+        if (trial.out_of_budget)(trial.evaluations) {
+            exhausted = true;
+            break;
+        }
+        let Some(cand) = with_plan(problem, input, &mut best.outcome, plan, trial.ordered) else { continue };
+        let (s, rep) = (trial.evaluate)(problem, &cand)?;
+        trial.evaluations += 1;
+        let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(_, a)| score(&a.solution, &a.report, &a.outcome));
+        if score(&s, &rep, &cand) < bar {
+            found = Some((label, Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() }));
+        }
+    }
+    let better = found.is_some();
+    if let Some((label, a)) = found {
+        kept.push(label);
+        *best = a;
+    }
+    Ok((better, exhausted))
+}
+
+/// The robots whose tours are changed, in order: those that wait, most waiting first,
+/// then the robots in conflict with a waiting one.
+fn tour_change_order(best: &Aware) -> Vec<usize> {
+    let mut waiting: Vec<(usize, f64)> = best.solution.robots.iter().enumerate().map(|(r, rp)| (r, rp.path.iter().map(|p| p.wait).sum::<f64>())).filter(|&(_, w)| w > 0.0).collect();
+    waiting.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut order: Vec<usize> = waiting.iter().map(|&(r, _)| r).collect();
+    for &(w, _) in &waiting {
+        for ([a, b], _) in &best.report.pair_conflicts {
+            let other = if *a == w {
+                *b
+            } else if *b == w {
+                *a
+            } else {
+                continue;
+            };
+            if !order.contains(&other) {
+                order.push(other);
+            }
+        }
+    }
+    order
+}
+
+/// Other configurations of the target at position `k` of robot `r`'s tour that stand
+/// clear of more of the neighbours' path elements than the present one (the neighbours
+/// its standing pose conflicts with, all their elements tested): at most
+/// [`CONFIG_TRIES`], fewest conflicts first, then least added motion; only the
+/// [`CONFIG_CANDIDATES`] with the least added motion (edge costs as the solver sees
+/// them) are tested, none given up as a dead end.
+fn clearer_configurations<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &Problem, best: &Aware, r: usize, k: usize, memo: &ConflictMemo) -> Vec<NodeId> {
+    let inst = &problem.instance;
+    let route = &best.outcome.result.plan.routes[r];
+    let (t, now) = (route.clusters[k] as usize, route.nodes[k]);
+    let Some(p) = best.solution.robots[r].path.iter().position(|pp| matches!(&pp.kind, PointKind::Target(id) if input.cell.target_index(id) == Some(t))) else { return Vec::new() };
+    let mut neighbours: Vec<usize> = Vec::new();
+    let mut present = 0;
+    for ([a, b], found) in &best.report.pair_conflicts {
+        let (other, mine) = if *a == r {
+            (*b, 0)
+        } else if *b == r {
+            (*a, 1)
+        } else {
+            continue;
+        };
+        let n = found.iter().filter(|c| if mine == 0 { c.0 == 2 * p } else { c.1 == 2 * p }).count();
+        if n > 0 {
+            neighbours.push(other);
+            present += n;
+        }
+    }
+    if neighbours.is_empty() {
+        return Vec::new();
+    }
+    let depot = inst.vehicles[r].depot.unwrap_or(0);
+    let prev = if k == 0 { depot } else { route.nodes[k - 1] };
+    let next = route.nodes.get(k + 1).copied().unwrap_or(depot);
+    let added = |n: NodeId| inst.cost.cost(r, prev, n) + inst.cost.cost(r, n, next);
+    let mut options: Vec<(f64, NodeId)> = inst.vehicles[r].options[t].iter().filter(|&&n| n != now && inst.cost.penalty(r, n) < UNPLANNABLE_COST).map(|&n| (added(n), n)).collect();
+    options.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    options.truncate(CONFIG_CANDIDATES);
+    let margin = input.world.safety_margin();
+    let paths: Vec<(usize, Vec<crate::geom::Joints>)> = neighbours.iter().map(|&o| (o, best.solution.robots[o].path.iter().map(|pp| pp.joints).collect())).collect();
+    let conflicts_of = |n: NodeId| -> usize {
+        let q = inst.cost.joints(r, n);
+        paths
+            .iter()
+            .map(|(o, points)| {
+                let view = PathView { robot: *o, points };
+                (0..view.elements()).filter(|&e| spans_conflict(input.world, (r, (q, q)), (*o, view.span(e)), margin, Some(memo))).count()
+            })
+            .sum()
+    };
+    let mut clearer: Vec<(usize, f64, NodeId)> = options.par_iter().map(|&(c, n)| (conflicts_of(n), c, n)).filter(|x| x.0 < present).collect();
+    clearer.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)).then(x.2.cmp(&y.2)));
+    clearer.into_iter().take(CONFIG_TRIES).map(|x| x.2).collect()
 }
 
 /// A change of one robot's tour that keeps its targets and configurations.
@@ -339,6 +502,14 @@ mod tests {
         (cell, problem)
     }
 
+    /// A pipeline state with empty tours for both robots, nothing failed.
+    fn empty_outcome(problem: &Problem) -> PipelineResult {
+        let plan = Plan { routes: vec![Route::default(), Route::default()] };
+        let evaluation = crate::solve::eval::evaluate(&problem.instance, &plan, Weights { alpha: 1.0, beta: 1.0 });
+        let result = crate::solve::sequence::SolveResult { plan, evaluation, iterations: 0, seconds: 0.0 };
+        PipelineResult { result, edges: Default::default(), rounds: 1, failed: Vec::new(), edges_checked: 0, edges_planned: 0 }
+    }
+
     #[test]
     fn a_target_moves_to_the_other_robot_at_its_cheapest_place() {
         let (cell, mut problem) = shared();
@@ -364,17 +535,7 @@ mod tests {
     #[test]
     fn an_unplanned_segment_outweighs_conflicts_at_home_which_outweigh_the_objective() {
         let (cell, problem) = shared();
-        let plan = Plan { routes: vec![Route::default(), Route::default()] };
-        let evaluation = crate::solve::eval::evaluate(&problem.instance, &plan, Weights { alpha: 1.0, beta: 1.0 });
-        let result = crate::solve::sequence::SolveResult { plan, evaluation, iterations: 0, seconds: 0.0 };
-        let outcome = |failed: bool| PipelineResult {
-            result: result.clone(),
-            edges: Default::default(),
-            rounds: 1,
-            failed: if failed { vec![(0, 0, 1)] } else { Vec::new() },
-            edges_checked: 0,
-            edges_planned: 0,
-        };
+        let outcome = |failed: bool| PipelineResult { failed: if failed { vec![(0, 0, 1)] } else { Vec::new() }, ..empty_outcome(&problem) };
         let sol = |objective: f64| {
             let mut s = crate::solve::coord::tests::solution_of(&cell, &[vec![cell.robots[0].home], vec![cell.robots[1].home]]);
             s.objective = objective;
@@ -386,6 +547,21 @@ mod tests {
         assert!(score(&sol(10.0), &report(3), &outcome(false)) < score(&sol(1.0), &report(0), &outcome(true)));
         assert!(score(&sol(10.0), &report(1), &outcome(false)) < score(&sol(1.0), &report(2), &outcome(false)));
         assert!(score(&sol(1.0), &report(0), &outcome(false)) < score(&sol(2.0), &report(0), &outcome(false)));
+    }
+
+    #[test]
+    fn tours_change_for_the_waiting_robots_first_then_for_those_they_conflict_with() {
+        let (cell, problem) = shared();
+        let outcome = empty_outcome(&problem);
+        let home = |r: usize| cell.robots[r].home;
+        let mut solution = crate::solve::coord::tests::solution_of(&cell, &[vec![home(0), home(0), home(0)], vec![home(1), home(1), home(1)]]);
+        solution.robots[1].path[1].wait = 0.5;
+        let mut best = Aware { solution, report: CoordReport::default(), outcome, search: SearchReport::default() };
+        assert_eq!(tour_change_order(&best), vec![1], "no conflicts: only the waiting robot");
+        best.report.pair_conflicts = vec![([0, 1], vec![(1, 1)])];
+        assert_eq!(tour_change_order(&best), vec![1, 0], "then the robot it waits for");
+        best.solution.robots[1].path[1].wait = 0.0;
+        assert!(tour_change_order(&best).is_empty(), "nobody waits: no tour changes");
     }
 
     #[test]

@@ -109,7 +109,7 @@ pub use edge::{Edge, EdgeState};
 pub use error::PlanError;
 pub use key::{roadmap_key, Fnv1a};
 pub use params::{QueryLimits, RoadmapParams};
-pub use planner::{Frugal, Planner};
+pub use planner::{Bounded, Planner};
 pub use result::{PlanResult, PlanStats, PlanStatus};
 pub use roadmap::Roadmap;
 pub use space::JointSpace;

@@ -66,16 +66,18 @@ impl<'w> Planner<'w> {
         }
     }
 
-    /// This planner under frugal limits: queries give up at `deadline` and never grow a
-    /// roadmap (the interference-aware search tries many candidate plans; a dead end
-    /// must not cost a roadmap of 30,000 nodes: the candidate is dropped instead).
-    pub fn frugal(&self, deadline: Option<std::time::Instant>) -> Frugal<'_, 'w> {
+    /// This planner with its queries giving up at `deadline` (the interference-aware
+    /// search plans the new edges of many candidate plans and must end with its
+    /// budget). A roadmap still grows where it has no path, as in the pipeline: the
+    /// search's moves put targets on robots and configurations whose neighbourhood the
+    /// roadmap may not cover yet.
+    pub fn bounded(&self, deadline: Option<std::time::Instant>) -> Bounded<'_, 'w> {
         let mut limits = self.limits.clone();
         limits.stop.deadline = match (limits.stop.deadline, deadline) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
         };
-        Frugal { planner: self, limits }
+        Bounded { planner: self, limits }
     }
 
     /// Replaces the limits (a new deadline for the next round, say).
@@ -153,17 +155,15 @@ impl PlanResult {
     }
 }
 
-/// A [`Planner`] under frugal limits ([`Planner::frugal`]).
-pub struct Frugal<'p, 'w> {
+/// A [`Planner`] whose queries give up at a deadline ([`Planner::bounded`]).
+pub struct Bounded<'p, 'w> {
     planner: &'p Planner<'w>,
     limits: QueryLimits,
 }
 
-impl Frugal<'_, '_> {
-    /// A path as [`Planner::plan`] on the roadmap as it is (no growth).
+impl Bounded<'_, '_> {
+    /// A path as [`Planner::plan`], under the deadline.
     pub fn plan(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2]) -> PlanResult {
-        let nodes = self.planner.roadmap(robot).map_or(0, |m| m.node_count());
-        let limits = QueryLimits { max_nodes: self.limits.max_nodes.min(nodes), ..self.limits.clone() };
-        self.planner.plan_with(robot, a, b, exempt, &limits)
+        self.planner.plan_with(robot, a, b, exempt, &self.limits)
     }
 }
