@@ -10,6 +10,7 @@ use std::time::Instant;
 use takt::cell::{Cell, CellRobot};
 use takt::collide::World;
 use takt::geom::{Joints, Pose};
+use takt::solve::coord::conflicts::PathView;
 use takt::solve::plan::{bench_prm, EdgeState, QueryLimits, Roadmap, RoadmapParams};
 
 fn main() {
@@ -202,17 +203,15 @@ fn swept() {
     let sol = takt::solution::Solution::load(&root.join("assets/readme/p4.solution.json")).unwrap();
     let world = World::for_planning_alone(&cell).unwrap();
     let margin = world.safety_margin();
-    let elements = |r: usize| -> Vec<(Joints, Joints)> {
-        let p: Vec<Joints> = sol.robots[r].path.iter().map(|x| x.joints).collect();
-        (0..2 * p.len() - 1).map(|e| if e % 2 == 0 { (p[e / 2], p[e / 2]) } else { (p[e / 2], p[e / 2 + 1]) }).collect()
-    };
+    let points: Vec<Vec<Joints>> = sol.robots.iter().map(|r| r.path.iter().map(|x| x.joints).collect()).collect();
     let (mut pairs, mut hits, mut secs_clear, mut secs_hit, mut n_clear) = (0usize, 0usize, 0.0f64, 0.0f64, 0usize);
     for (a, b) in [(0, 1), (1, 2), (3, 4), (4, 5)] {
-        let (ea, eb) = (elements(a), elements(b));
-        for x in &ea {
-            for y in &eb {
+        let (va, vb) = (PathView { robot: a, points: &points[a] }, PathView { robot: b, points: &points[b] });
+        for x in 0..va.elements() {
+            for y in 0..vb.elements() {
+                let ((a0, a1), (b0, b1)) = (va.span(x), vb.span(y));
                 let t = Instant::now();
-                let hit = world.segments_conflict(a, &x.0, &x.1, b, &y.0, &y.1, margin).is_some();
+                let hit = world.segments_conflict(a, a0, a1, b, b0, b1, margin).is_some();
                 let dt = t.elapsed().as_secs_f64();
                 pairs += 1;
                 if hit {

@@ -297,6 +297,18 @@ fn keep_best_of<P: EdgePlanner>(
     Ok((better, exhausted))
 }
 
+/// Robot `r`'s partner in a conflicting robot pair and `r`'s side of it (0: the first,
+/// whose elements come first in the pair's conflicts); `None` when `r` is not in it.
+fn partner([a, b]: [usize; 2], r: usize) -> Option<(usize, usize)> {
+    if a == r {
+        Some((b, 0))
+    } else if b == r {
+        Some((a, 1))
+    } else {
+        None
+    }
+}
+
 /// The robots whose tours are changed, in order: those that wait, most waiting first,
 /// then the robots in conflict with a waiting one.
 fn tour_change_order(best: &Aware) -> Vec<usize> {
@@ -304,14 +316,8 @@ fn tour_change_order(best: &Aware) -> Vec<usize> {
     waiting.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
     let mut order: Vec<usize> = waiting.iter().map(|&(r, _)| r).collect();
     for &(w, _) in &waiting {
-        for ([a, b], _) in &best.report.pair_conflicts {
-            let other = if *a == w {
-                *b
-            } else if *b == w {
-                *a
-            } else {
-                continue;
-            };
+        for (pair, _) in &best.report.pair_conflicts {
+            let Some((other, _)) = partner(*pair, w) else { continue };
             if !order.contains(&other) {
                 order.push(other);
             }
@@ -333,15 +339,9 @@ fn clearer_configurations<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &
     let Some(p) = best.solution.robots[r].path.iter().position(|pp| matches!(&pp.kind, PointKind::Target(id) if input.cell.target_index(id) == Some(t))) else { return Vec::new() };
     let mut neighbours: Vec<usize> = Vec::new();
     let mut present = 0;
-    for ([a, b], found) in &best.report.pair_conflicts {
-        let (other, mine) = if *a == r {
-            (*b, 0)
-        } else if *b == r {
-            (*a, 1)
-        } else {
-            continue;
-        };
-        let n = found.iter().filter(|c| if mine == 0 { c.0 == 2 * p } else { c.1 == 2 * p }).count();
+    for (pair, found) in &best.report.pair_conflicts {
+        let Some((other, side)) = partner(*pair, r) else { continue };
+        let n = found.iter().filter(|c| if side == 0 { c.0 == 2 * p } else { c.1 == 2 * p }).count();
         if n > 0 {
             neighbours.push(other);
             present += n;
