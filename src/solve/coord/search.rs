@@ -8,12 +8,18 @@
 //!   motion time, no new edge) or started at another target (three new edges): the
 //!   conflicting stretches come at other times, so the zones fall elsewhere on the
 //!   shared clock; the best change per robot is kept;
-//! - **another configuration** of a target whose standing pose reaches into a
-//!   neighbour's motion: the configurations with the least added motion are tested
-//!   against every element of the neighbours' paths it conflicts with, and the ones
-//!   standing clear of more of them are planned (two new edges) and judged;
-//! - **take a target from a robot** whose standing pose at it reaches into a neighbour's
-//!   motion (scored by the share of the neighbour's path elements it conflicts with),
+//! - **visit an intrusive target first or last**: a target whose *visit* (the standing
+//!   at it, the segments into and out of it and the via points at their far ends — the
+//!   gun's approach and departure) reaches into a neighbour's motion, taken out of the
+//!   tour and visited first or last instead (three new edges), when the neighbour
+//!   tends to stand at home;
+//! - **another configuration** of an intrusive target: the configurations with the
+//!   least added motion (one per arm posture) are tested, with the gun backed off along
+//!   its axis as an estimate of their approach, against the neighbours' path elements
+//!   the present visit conflicts with, and the ones clear of more of them are planned
+//!   (two new edges) and judged;
+//! - **take a target from a robot** whose visit reaches into a neighbour's motion
+//!   (scored by the share of the neighbour's path elements it conflicts with),
 //!   give it to another robot that can do it (cheapest insertion), re-solve from there
 //!   for a short budget with the edges decided so far kept (and a few short repair
 //!   rounds where a new edge cannot be planned), and coordinate again.
@@ -30,7 +36,8 @@ use super::conflicts::{spans_conflict, PathView};
 use super::{coordinate_memo, ConflictMemo, CoordReport, Coordination, Effort};
 use crate::cell::Cell;
 use crate::collide::World;
-use crate::solution::{PointKind, Solution};
+use crate::geom::{Joints, Pose};
+use crate::solution::{PathPoint, PointKind, Solution};
 use crate::solve::eval::Weights;
 use crate::solve::instance::{NodeCost, NodeId, Plan};
 use crate::solve::pipeline::{decide_edges, failed_edges, resume, EdgePlanner, PipelineOptions, PipelineResult, UNPLANNABLE_COST};
@@ -59,6 +66,9 @@ const BATCH_MIN_SCORE: f64 = 0.1;
 const CONFIG_TARGETS: usize = 6;
 const CONFIG_CANDIDATES: usize = 24;
 const CONFIG_TRIES: usize = 3;
+
+/// Most intrusive targets per round moved to the start or the end of their tour.
+const MOVE_TARGETS: usize = 6;
 
 /// Repair rounds of a re-solve (after targets changed robots) whose plan has an edge the
 /// roadmap cannot give.
@@ -163,8 +173,30 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
                 break 'search;
             }
         }
-        // Other configurations of the targets whose standing pose reaches into a
-        // neighbour's motion: those clear of more of the neighbour's path elements.
+        // The targets whose visits reach into a neighbour's motion visited first or
+        // last instead, while the neighbour tends to stand at home.
+        for ((r, t), _) in intrusive_targets(input.cell, problem, &best).into_iter().take(MOVE_TARGETS) {
+            let route = &best.outcome.result.plan.routes[r];
+            let Some(k) = route.clusters.iter().position(|&c| c as usize == t) else { continue };
+            let n = route.clusters.len();
+            let changes = [(k > 0).then_some(TourChange::Move(k, TourEnd::First)), (k + 1 < n).then_some(TourChange::Move(k, TourEnd::Last))];
+            let plans: Vec<(String, Plan)> = changes
+                .into_iter()
+                .flatten()
+                .map(|change| {
+                    let mut plan = best.outcome.result.plan.clone();
+                    change.apply(&mut plan.routes[r]);
+                    (format!("{} ({})", change.describe(&input.cell.robots[r].name), input.cell.targets[t].id), plan)
+                })
+                .collect();
+            let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
+            improved |= better;
+            if exhausted {
+                break 'search;
+            }
+        }
+        // Other configurations of the targets whose visits reach into a neighbour's
+        // motion: those clear of more of the neighbour's path elements.
         let ranked: Vec<((usize, usize), f64)> = intrusive_targets(input.cell, problem, &best);
         for &((r, t), _) in ranked.iter().take(CONFIG_TARGETS) {
             let Some(k) = best.outcome.result.plan.routes[r].clusters.iter().position(|&c| c as usize == t) else { continue };
@@ -326,28 +358,69 @@ fn tour_change_order(best: &Aware) -> Vec<usize> {
     order
 }
 
-/// Other configurations of the target at position `k` of robot `r`'s tour that stand
-/// clear of more of the neighbours' path elements than the present one (the neighbours
-/// its standing pose conflicts with, all their elements tested): at most
-/// [`CONFIG_TRIES`], fewest conflicts first, then least added motion; only the
-/// [`CONFIG_CANDIDATES`] with the least added motion (edge costs as the solver sees
-/// them) are tested, none given up as a dead end.
+/// How far (metres) the gun is backed off along its axis to estimate a configuration's
+/// approach and departure ([`visit_probes`]).
+const PROBE_DISTANCES: [f64; 2] = [0.15, 0.45];
+
+/// The standing pose `q` of robot `r` at a target and the arm with the gun backed off
+/// along its axis by the [`PROBE_DISTANCES`] (each the IK solution nearest to the one
+/// before, as the planned departure chooses): an estimate of the visit's approach and
+/// departure before they are planned.
+fn visit_probes(cell: &Cell, r: usize, q: &Joints) -> Vec<Joints> {
+    let robot = &cell.robots[r];
+    let tcp = robot.model.fk_tcp(q, &robot.tool);
+    let mut out = vec![*q];
+    let mut sols = Vec::with_capacity(16);
+    let apart = |a: &Joints, b: &Joints| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    for d in PROBE_DISTANCES {
+        let back = Pose { rotation: tcp.rotation, translation: tcp.translation - tcp.z_axis() * d };
+        robot.model.ik_tcp(&back, &robot.tool, &mut sols);
+        let prev = out[out.len() - 1];
+        let Some(next) = sols.iter().min_by(|a, b| apart(a, &prev).total_cmp(&apart(b, &prev))) else { break };
+        out.push(*next);
+    }
+    out
+}
+
+/// Other configurations of the target at position `k` of robot `r`'s tour whose visit
+/// stands clear of more of the neighbours' path elements than the present one: of the
+/// neighbour elements the present visit conflicts with, those in conflict with the
+/// configuration or its gun backed off ([`visit_probes`]) are counted, for the present
+/// configuration and for the [`CONFIG_CANDIDATES`] with the least added motion (edge
+/// costs as the solver sees them, none given up as a dead end); at most
+/// [`CONFIG_TRIES`] with a lower count are returned, fewest first, then least added
+/// motion.
 fn clearer_configurations<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &Problem, best: &Aware, r: usize, k: usize, memo: &ConflictMemo) -> Vec<NodeId> {
     let inst = &problem.instance;
     let route = &best.outcome.result.plan.routes[r];
     let (t, now) = (route.clusters[k] as usize, route.nodes[k]);
     let Some(p) = best.solution.robots[r].path.iter().position(|pp| matches!(&pp.kind, PointKind::Target(id) if input.cell.target_index(id) == Some(t))) else { return Vec::new() };
-    let mut neighbours: Vec<usize> = Vec::new();
-    let mut present = 0;
-    for (pair, found) in &best.report.pair_conflicts {
-        let Some((other, side)) = partner(*pair, r) else { continue };
-        let n = found.iter().filter(|c| if side == 0 { c.0 == 2 * p } else { c.1 == 2 * p }).count();
-        if n > 0 {
-            neighbours.push(other);
-            present += n;
-        }
+    let found: Vec<Intrusion> = intrusions(best, r).into_iter().filter(|i| i.point == p).collect();
+    if found.is_empty() {
+        return Vec::new();
     }
-    if neighbours.is_empty() {
+    let paths: Vec<Vec<Joints>> = found.iter().map(|i| best.solution.robots[i.neighbour].path.iter().map(|pp| pp.joints).collect()).collect();
+    let margin = input.world.safety_margin();
+    // Conflicting neighbour elements, counted up to `limit`.
+    let conflicts_of = |n: NodeId, limit: usize| -> usize {
+        let probes = visit_probes(input.cell, r, inst.cost.joints(r, n));
+        let mut count = 0;
+        for (i, points) in found.iter().zip(&paths) {
+            let view = PathView { robot: i.neighbour, points };
+            for &e in &i.elements {
+                if probes.iter().any(|q| spans_conflict(input.world, (r, (q, q)), (i.neighbour, view.span(e)), margin, Some(memo))) {
+                    count += 1;
+                    if count >= limit {
+                        return count;
+                    }
+                }
+            }
+        }
+        count
+    };
+    let present = conflicts_of(now, usize::MAX);
+    if present == 0 {
+        // The visit's conflicts lie on its legs, away from the target.
         return Vec::new();
     }
     let depot = inst.vehicles[r].depot.unwrap_or(0);
@@ -356,20 +429,15 @@ fn clearer_configurations<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &
     let added = |n: NodeId| inst.cost.cost(r, prev, n) + inst.cost.cost(r, n, next);
     let mut options: Vec<(f64, NodeId)> = inst.vehicles[r].options[t].iter().filter(|&&n| n != now && inst.cost.penalty(r, n) < UNPLANNABLE_COST).map(|&n| (added(n), n)).collect();
     options.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    // Configurations that differ in the last joint only (the gun rolled about its own
+    // axis) or by whole turns of a joint sweep the same volume: the cheapest of each
+    // arm posture is tested.
+    let arm = |n: NodeId| -> [i64; 5] { std::array::from_fn(|j| (inst.cost.joints(r, n)[j].rem_euclid(std::f64::consts::TAU) * 1e6).round() as i64) };
+    let mut seen = std::collections::HashSet::new();
+    seen.insert(arm(now));
+    options.retain(|&(_, n)| seen.insert(arm(n)));
     options.truncate(CONFIG_CANDIDATES);
-    let margin = input.world.safety_margin();
-    let paths: Vec<(usize, Vec<crate::geom::Joints>)> = neighbours.iter().map(|&o| (o, best.solution.robots[o].path.iter().map(|pp| pp.joints).collect())).collect();
-    let conflicts_of = |n: NodeId| -> usize {
-        let q = inst.cost.joints(r, n);
-        paths
-            .iter()
-            .map(|(o, points)| {
-                let view = PathView { robot: *o, points };
-                (0..view.elements()).filter(|&e| spans_conflict(input.world, (r, (q, q)), (*o, view.span(e)), margin, Some(memo))).count()
-            })
-            .sum()
-    };
-    let mut clearer: Vec<(usize, f64, NodeId)> = options.par_iter().map(|&(c, n)| (conflicts_of(n), c, n)).filter(|x| x.0 < present).collect();
+    let mut clearer: Vec<(usize, f64, NodeId)> = options.par_iter().map(|&(c, n)| (conflicts_of(n, present), c, n)).filter(|x| x.0 < present).collect();
     clearer.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)).then(x.2.cmp(&y.2)));
     clearer.into_iter().take(CONFIG_TRIES).map(|x| x.2).collect()
 }
@@ -381,6 +449,17 @@ enum TourChange {
     Reverse,
     /// The same cycle through home started at the k-th target (three new edges).
     StartAt(usize),
+    /// The k-th target taken out and visited at one end of the tour instead (three new
+    /// edges): a visit that reaches into a neighbour's whole motion can only run while
+    /// the neighbour stands at home.
+    Move(usize, TourEnd),
+}
+
+/// The first or the last place of a tour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum TourEnd {
+    First,
+    Last,
 }
 
 impl TourChange {
@@ -394,6 +473,12 @@ impl TourChange {
                 route.clusters.rotate_left(k);
                 route.nodes.rotate_left(k);
             }
+            TourChange::Move(k, end) => {
+                let (c, n) = (route.clusters.remove(k), route.nodes.remove(k));
+                let at = if end == TourEnd::First { 0 } else { route.clusters.len() };
+                route.clusters.insert(at, c);
+                route.nodes.insert(at, n);
+            }
         }
     }
 
@@ -401,6 +486,8 @@ impl TourChange {
         match self {
             TourChange::Reverse => format!("{robot} reversed"),
             TourChange::StartAt(k) => format!("{robot} starts at its target {}", k + 1),
+            TourChange::Move(k, TourEnd::First) => format!("{robot} visits its target {} first", k + 1),
+            TourChange::Move(k, TourEnd::Last) => format!("{robot} visits its target {} last", k + 1),
         }
     }
 }
@@ -426,28 +513,72 @@ fn owner(plan: &Plan, t: usize) -> Option<usize> {
     plan.routes.iter().position(|r| r.clusters.contains(&(t as u32)))
 }
 
-/// `(robot, target)` pairs of the coordinated plan whose standing pose conflicts with a
-/// neighbour's path, most intrusive first: the share of the neighbour's path elements
-/// (segments and standing points) it conflicts with, summed over neighbours. Only
-/// targets another robot may do; with their scores.
+/// The path elements of the visit of the target at point `p` of `path`: the standing
+/// at it, the segments into and out of it and the via points at their far ends (the
+/// first link of the gun's approach and departure along its axis, where a visit
+/// reaches furthest into a neighbour's space), with the segments beyond them — never
+/// the standing at the previous or next target or home.
+fn visit_elements(path: &[PathPoint], p: usize) -> std::ops::RangeInclusive<usize> {
+    let stop = |q: &PathPoint| q.kind != PointKind::Via;
+    let before = path[..p].iter().rposition(stop).unwrap_or(0).max(p.saturating_sub(2));
+    let after = path.get(p + 1..).and_then(|rest| rest.iter().position(stop)).map_or(path.len().saturating_sub(1), |k| p + 1 + k).min(p + 2);
+    2 * before + 1..=(2 * after).saturating_sub(1).max(2 * before + 1)
+}
+
+/// One visit of a target that reaches into a neighbour's motion: the path point of the
+/// target, the neighbour and the neighbour's path elements in conflict with
+/// some element of the visit (sorted, each once).
+struct Intrusion {
+    point: usize,
+    neighbour: usize,
+    elements: Vec<usize>,
+}
+
+/// Every visit of robot `r`'s targets (see [`visit_elements`]) that conflicts with a
+/// neighbour's path, per neighbour, from the coordination report.
+fn intrusions(best: &Aware, r: usize) -> Vec<Intrusion> {
+    let path = &best.solution.robots[r].path;
+    let elements = (2 * path.len()).saturating_sub(1);
+    // The visits (target points) each element of r's path belongs to.
+    let mut visits_of: Vec<Vec<usize>> = vec![Vec::new(); elements];
+    for (p, _) in path.iter().enumerate().filter(|(_, q)| matches!(q.kind, PointKind::Target(_))) {
+        for e in visit_elements(path, p).filter(|&e| e < elements) {
+            visits_of[e].push(p);
+        }
+    }
+    let mut out = Vec::new();
+    for (pair, found) in &best.report.pair_conflicts {
+        let Some((other, side)) = partner(*pair, r) else { continue };
+        let mut per_point: std::collections::BTreeMap<usize, Vec<usize>> = std::collections::BTreeMap::new();
+        for &(x, y) in found {
+            let (mine, theirs) = if side == 0 { (x, y) } else { (y, x) };
+            for &p in visits_of.get(mine).into_iter().flatten() {
+                per_point.entry(p).or_default().push(theirs);
+            }
+        }
+        for (point, mut elements) in per_point {
+            elements.sort_unstable();
+            elements.dedup();
+            out.push(Intrusion { point, neighbour: other, elements });
+        }
+    }
+    out
+}
+
+/// `(robot, target)` pairs of the coordinated plan whose visit (see [`visit_elements`])
+/// conflicts with a neighbour's path, most intrusive first: the share of the
+/// neighbour's path elements (segments and standing points) in conflict with some
+/// element of the visit, summed over neighbours. Only targets another robot may do;
+/// with their scores.
 fn intrusive_targets(cell: &Cell, problem: &Problem, best: &Aware) -> Vec<((usize, usize), f64)> {
     let sol = &best.solution;
     let mut score: std::collections::HashMap<(usize, usize), f64> = std::collections::HashMap::new();
-    for ([a, b], found) in &best.report.pair_conflicts {
-        for (me, other, side) in [(*a, *b, 0), (*b, *a, 1)] {
-            let others = (2 * sol.robots[other].path.len()).saturating_sub(1).max(1) as f64;
-            let mut count: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
-            for c in found {
-                let e = if side == 0 { c.0 } else { c.1 };
-                if e % 2 == 0 {
-                    *count.entry(e / 2).or_default() += 1;
-                }
-            }
-            for (p, n) in count {
-                let PointKind::Target(id) = &sol.robots[me].path[p].kind else { continue };
-                let Some(t) = cell.target_index(id) else { continue };
-                *score.entry((me, t)).or_default() += n as f64 / others;
-            }
+    for r in 0..sol.robots.len() {
+        for i in intrusions(best, r) {
+            let PointKind::Target(id) = &sol.robots[r].path[i.point].kind else { continue };
+            let Some(t) = cell.target_index(id) else { continue };
+            let others = (2 * sol.robots[i.neighbour].path.len()).saturating_sub(1).max(1) as f64;
+            *score.entry((r, t)).or_default() += i.elements.len() as f64 / others;
         }
     }
     let vehicles = &problem.instance.vehicles;
@@ -565,6 +696,37 @@ mod tests {
     }
 
     #[test]
+    fn probes_back_the_gun_off_along_its_axis() {
+        let (cell, problem) = shared();
+        let q = *problem.instance.cost.joints(0, problem.instance.vehicles[0].options.iter().find(|o| !o.is_empty()).unwrap()[0]);
+        let probes = visit_probes(&cell, 0, &q);
+        assert_eq!(probes[0], q, "the standing pose first");
+        assert_eq!(probes.len(), 1 + PROBE_DISTANCES.len());
+        let robot = &cell.robots[0];
+        let at = robot.model.fk_tcp(&q, &robot.tool);
+        for (p, d) in probes[1..].iter().zip(PROBE_DISTANCES) {
+            let back = robot.model.fk_tcp(p, &robot.tool);
+            assert!(((at.translation - back.translation).length() - d).abs() < 1e-6, "{d} m back");
+            assert!((back.translation - (at.translation - at.z_axis() * d)).length() < 1e-6, "along the tool axis");
+        }
+    }
+
+    #[test]
+    fn a_visit_spans_both_legs_with_their_via_points() {
+        let kinds = [PointKind::Home, PointKind::Via, PointKind::Target("A".into()), PointKind::Via, PointKind::Via, PointKind::Target("B".into()), PointKind::Home];
+        let path: Vec<PathPoint> = kinds.into_iter().map(|k| PathPoint::new(k, [0.0; 6], 0.0)).collect();
+        // Elements: 2p standing at p, 2i - 1 the segment into i. A (point 2): from the
+        // segment leaving home to the segment beyond the via point after it; B (point
+        // 5): from the segment beyond the via point before it to the segment home.
+        assert_eq!(visit_elements(&path, 2), 1..=7);
+        assert_eq!(visit_elements(&path, 5), 7..=11);
+        // A long leg: only the two via points next to the target count.
+        let kinds = [PointKind::Home, PointKind::Via, PointKind::Via, PointKind::Via, PointKind::Target("A".into()), PointKind::Via, PointKind::Via, PointKind::Via, PointKind::Home];
+        let path: Vec<PathPoint> = kinds.into_iter().map(|k| PathPoint::new(k, [0.0; 6], 0.0)).collect();
+        assert_eq!(visit_elements(&path, 4), 5..=11);
+    }
+
+    #[test]
     fn tour_changes_keep_the_targets_and_their_configurations() {
         let route = Route { clusters: vec![4, 7, 9, 2], nodes: vec![40, 70, 90, 20] };
         let mut r = route.clone();
@@ -574,5 +736,12 @@ mod tests {
         TourChange::Reverse.apply(&mut r);
         assert_eq!(r, Route { clusters: vec![2, 9, 7, 4], nodes: vec![20, 90, 70, 40] });
         assert_eq!(TourChange::StartAt(1).describe("R2"), "R2 starts at its target 2");
+        let mut r = route.clone();
+        TourChange::Move(2, TourEnd::First).apply(&mut r);
+        assert_eq!(r, Route { clusters: vec![9, 4, 7, 2], nodes: vec![90, 40, 70, 20] });
+        let mut r = route.clone();
+        TourChange::Move(1, TourEnd::Last).apply(&mut r);
+        assert_eq!(r, Route { clusters: vec![4, 9, 2, 7], nodes: vec![40, 90, 20, 70] });
+        assert_eq!(TourChange::Move(1, TourEnd::Last).describe("R6"), "R6 visits its target 2 last");
     }
 }
