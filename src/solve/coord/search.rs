@@ -363,15 +363,16 @@ fn tour_change_order(best: &Aware) -> Vec<usize> {
 const PROBE_DISTANCES: [f64; 2] = [0.15, 0.45];
 
 /// The standing pose `q` of robot `r` at a target and the arm with the gun backed off
-/// along its axis by the [`PROBE_DISTANCES`] (each the IK solution nearest to the one
-/// before, as the planned departure chooses): an estimate of the visit's approach and
+/// along its axis by the [`PROBE_DISTANCES`] (each the IK solution nearest in motion
+/// time to the one before, as the planned departure chooses): an estimate of the visit's approach and
 /// departure before they are planned.
 fn visit_probes(cell: &Cell, r: usize, q: &Joints) -> Vec<Joints> {
     let robot = &cell.robots[r];
     let tcp = robot.model.fk_tcp(q, &robot.tool);
     let mut out = vec![*q];
     let mut sols = Vec::with_capacity(16);
-    let apart = |a: &Joints, b: &Joints| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let motion = crate::motion::MotionModel::new(cell.settings.metric, &robot.model);
+    let apart = |a: &Joints, b: &Joints| motion.time(a, b);
     for d in PROBE_DISTANCES {
         let back = Pose { rotation: tcp.rotation, translation: tcp.translation - tcp.z_axis() * d };
         robot.model.ik_tcp(&back, &robot.tool, &mut sols);
