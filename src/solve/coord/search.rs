@@ -61,8 +61,8 @@ const BATCH_MAX: usize = 12;
 const BATCH_MIN_SCORE: f64 = 0.1;
 
 /// Most intrusive targets per round whose other configurations are tried, the
-/// configurations (least added motion) whose standing pose is tested against the
-/// neighbours, and the clearer ones planned and judged per target.
+/// configurations (least added motion, one per arm posture) whose probes are tested
+/// against the neighbours, and the clearer ones planned and judged per target.
 const CONFIG_TARGETS: usize = 6;
 const CONFIG_CANDIDATES: usize = 24;
 const CONFIG_TRIES: usize = 3;
