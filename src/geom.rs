@@ -110,6 +110,13 @@ impl Pose {
         self.rotation.z_axis
     }
 
+    /// The same frame moved back by `d` (metres) along its own z axis (a gun backed off
+    /// a weld along its approach axis).
+    #[inline]
+    pub fn backed_off(&self, d: f64) -> Pose {
+        Pose { rotation: self.rotation, translation: self.translation - self.z_axis() * d }
+    }
+
     /// Distance between the origins, metres.
     pub fn translation_distance(&self, other: &Pose) -> f64 {
         (self.translation - other.translation).length()

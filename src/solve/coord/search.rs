@@ -36,7 +36,7 @@ use super::conflicts::{spans_conflict, PathView};
 use super::{coordinate_memo, ConflictMemo, CoordReport, Coordination, Effort};
 use crate::cell::Cell;
 use crate::collide::World;
-use crate::geom::{Joints, Pose};
+use crate::geom::Joints;
 use crate::solution::{PathPoint, PointKind, Solution};
 use crate::solve::eval::Weights;
 use crate::solve::instance::{NodeCost, NodeId, Plan};
@@ -161,12 +161,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
                 changes.push(TourChange::Reverse);
             }
             changes.extend((1..n).map(TourChange::StartAt));
-            let plans = changes.into_iter().map(|change| {
-                let mut plan = best.outcome.result.plan.clone();
-                change.apply(&mut plan.routes[r]);
-                (change.describe(&input.cell.robots[r].name), plan)
-            });
-            let plans: Vec<(String, Plan)> = plans.collect();
+            let plans: Vec<(String, Plan)> = changes.into_iter().map(|change| (change.describe(&input.cell.robots[r].name), change.applied(&best.outcome.result.plan, r))).collect();
             let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
             improved |= better;
             if exhausted {
@@ -183,11 +178,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
             let plans: Vec<(String, Plan)> = changes
                 .into_iter()
                 .flatten()
-                .map(|change| {
-                    let mut plan = best.outcome.result.plan.clone();
-                    change.apply(&mut plan.routes[r]);
-                    (format!("{} ({})", change.describe(&input.cell.robots[r].name), input.cell.targets[t].id), plan)
-                })
+                .map(|change| (format!("{} ({})", change.describe(&input.cell.robots[r].name), input.cell.targets[t].id), change.applied(&best.outcome.result.plan, r)))
                 .collect();
             let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
             improved |= better;
@@ -364,8 +355,8 @@ const PROBE_DISTANCES: [f64; 2] = [0.15, 0.45];
 
 /// The standing pose `q` of robot `r` at a target and the arm with the gun backed off
 /// along its axis by the [`PROBE_DISTANCES`] (each the IK solution nearest in motion
-/// time to the one before, as the planned departure chooses): an estimate of the visit's approach and
-/// departure before they are planned.
+/// time to the one before, as the planned departure chooses): an estimate of the
+/// visit's approach and departure before they are planned.
 fn visit_probes(cell: &Cell, r: usize, q: &Joints) -> Vec<Joints> {
     let robot = &cell.robots[r];
     let tcp = robot.model.fk_tcp(q, &robot.tool);
@@ -374,8 +365,7 @@ fn visit_probes(cell: &Cell, r: usize, q: &Joints) -> Vec<Joints> {
     let motion = crate::motion::MotionModel::new(cell.settings.metric, &robot.model);
     let apart = |a: &Joints, b: &Joints| motion.time(a, b);
     for d in PROBE_DISTANCES {
-        let back = Pose { rotation: tcp.rotation, translation: tcp.translation - tcp.z_axis() * d };
-        robot.model.ik_tcp(&back, &robot.tool, &mut sols);
+        robot.model.ik_tcp(&tcp.backed_off(d), &robot.tool, &mut sols);
         let prev = out[out.len() - 1];
         let Some(next) = sols.iter().min_by(|a, b| apart(a, &prev).total_cmp(&apart(b, &prev))) else { break };
         out.push(*next);
@@ -481,6 +471,13 @@ impl TourChange {
                 route.nodes.insert(at, n);
             }
         }
+    }
+
+    /// `plan` with this change made to robot `r`'s tour.
+    fn applied(self, plan: &Plan, r: usize) -> Plan {
+        let mut out = plan.clone();
+        self.apply(&mut out.routes[r]);
+        out
     }
 
     fn describe(self, robot: &str) -> String {
@@ -713,7 +710,7 @@ mod tests {
     }
 
     #[test]
-    fn a_visit_spans_both_legs_with_their_via_points() {
+    fn a_visit_spans_the_segments_and_via_points_next_to_its_target() {
         let kinds = [PointKind::Home, PointKind::Via, PointKind::Target("A".into()), PointKind::Via, PointKind::Via, PointKind::Target("B".into()), PointKind::Home];
         let path: Vec<PathPoint> = kinds.into_iter().map(|k| PathPoint::new(k, [0.0; 6], 0.0)).collect();
         // Elements: 2p standing at p, 2i - 1 the segment into i. A (point 2): from the

@@ -7,7 +7,7 @@
 
 use super::Roadmap;
 use crate::collide::World;
-use crate::geom::{Joints, Pose};
+use crate::geom::Joints;
 
 /// Distances (metres) the TCP is backed off along its z axis: the chain starts at the
 /// first of them that works and goes on outwards while each next one works. The first,
@@ -40,8 +40,7 @@ impl Roadmap {
         let mut sols = Vec::with_capacity(16);
         for d in DEPART_DISTANCES {
             let prev = *chain.last().unwrap_or(q);
-            let back = Pose { rotation: tcp.rotation, translation: tcp.translation - tcp.z_axis() * d };
-            self.model.ik_tcp(&back, &self.tool, &mut sols);
+            self.model.ik_tcp(&tcp.backed_off(d), &self.tool, &mut sols);
             let next = sols.iter().copied().min_by(|a, b| self.motion.time(a, &prev).total_cmp(&self.motion.time(b, &prev)));
             let ok = next.is_some_and(|r| {
                 checks += 1;
