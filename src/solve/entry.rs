@@ -70,7 +70,7 @@ pub fn plan_and_coordinate(
     }
     if mode == Coordination::Aware && outcome.collision_free() {
         let bounded = planner.bounded(stop.deadline);
-        let input = SearchInput { cell, world, planner: &bounded, weights, opts, popts, build };
+        let input = SearchInput { cell, world, planner: &bounded, weights, build };
         let aware = aware_search(&input, problem, outcome, stop)?;
         let cycle_alone = build(problem, &aware.outcome).cycle_time;
         return Ok(Coordinated { outcome: aware.outcome, solution: aware.solution, coord: aware.report, cycle_alone, search: Some(aware.search) });

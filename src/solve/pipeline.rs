@@ -156,14 +156,6 @@ fn plan_edges(plan: &Plan) -> Vec<EdgeKey> {
     out
 }
 
-/// The target a node of robot `r` stands at, if any (for its approach corridor).
-fn target_of(problem: &Problem, r: usize, n: NodeId) -> Option<usize> {
-    match problem.nodes[r][n as usize] {
-        NodeKind::Home => None,
-        NodeKind::Target { target, .. } => Some(target),
-    }
-}
-
 /// Runs steps 1–3 on `problem` until its plan is collision-free or the limits are hit.
 /// The edge costs of `problem` are updated in place (planned times, failures).
 pub fn run<P: EdgePlanner>(problem: &mut Problem, world: &World, planner: &P, weights: Weights, stop: &Stop, opts: &SolverOptions, popts: &PipelineOptions) -> Result<PipelineResult, SolveError> {
@@ -253,7 +245,7 @@ pub fn decide_edges<P: EdgePlanner>(problem: &mut Problem, world: &World, planne
     let decide = |&(r, a, b): &EdgeKey| {
         let costs = &problem.instance.cost;
         let (qa, qb) = (*costs.joints(r, a), *costs.joints(r, b));
-        let exempt = [target_of(problem, r, a), target_of(problem, r, b)];
+        let exempt = [problem.target_of(r, a), problem.target_of(r, b)];
         if world.segment_valid(r, &qa, &qb, exempt) {
             return ((r, a, b), EdgeState::Straight, None);
         }

@@ -146,6 +146,14 @@ pub enum ProblemError {
 }
 
 impl Problem {
+    /// The target node `n` of robot `r` stands at (`None` for home).
+    pub fn target_of(&self, r: usize, n: NodeId) -> Option<usize> {
+        match self.nodes[r][n as usize] {
+            NodeKind::Home => None,
+            NodeKind::Target { target, .. } => Some(target),
+        }
+    }
+
     /// Builds the problem of `cell` (IK of every target for every allowed robot, in
     /// parallel), without collision checking.
     pub fn build(cell: &Cell) -> Result<Problem, ProblemError> {

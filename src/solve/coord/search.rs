@@ -3,11 +3,22 @@
 //! waiting, every candidate judged by its coordinated objective (busy times with the
 //! planned waits, α·Σ + β·max):
 //!
+//! - **take targets from a robot** whose visits reach into a neighbour's motion: for
+//!   the robot pairs with the longest planned waits (the waiting robot and the robots
+//!   of the zones it waits for), the targets of either robot whose visits conflict
+//!   with the other's path and that lie nearer the other's base (on the wrong side of
+//!   the pair) together, each inserted where it adds the least motion into a robot
+//!   with a nearer base; else the most intrusive target alone into any other robot.
+//!   The new edges are planned at once; a moved target whose new edge cannot be
+//!   planned goes to the next cheapest robot (back to its own when none is left). No
+//!   re-solve: a routing pass around the moved targets, tried, put them back where the
+//!   motion is shortest and the interference largest;
 //! - **change a robot's tour without changing its targets** — the robots that wait,
 //!   most waiting first, then the robots they are in conflict with: reversed (same
-//!   motion time, no new edge) or started at another target (three new edges): the
-//!   conflicting stretches come at other times, so the zones fall elsewhere on the
-//!   shared clock; the best change per robot is kept;
+//!   motion time, no new edge) or started at another target (three new edges; the
+//!   [`TOUR_STARTS`] starts that add the least motion): the conflicting stretches come
+//!   at other times, so the zones fall elsewhere on the shared clock; the best change
+//!   per robot is kept;
 //! - **visit an intrusive target first or last**: a target whose *visit* (the standing
 //!   at it, the segments into and out of it and the via points at their far ends — the
 //!   gun's approach and departure) reaches into a neighbour's motion, taken out of the
@@ -17,16 +28,15 @@
 //!   least added motion (one per arm posture) are tested, with the gun backed off along
 //!   its axis as an estimate of their approach, against the neighbours' path elements
 //!   the present visit conflicts with, and the ones clear of more of them are planned
-//!   (two new edges) and judged;
-//! - **take a target from a robot** whose visit reaches into a neighbour's motion
-//!   (scored by the share of the neighbour's path elements it conflicts with),
-//!   give it to another robot that can do it (cheapest insertion), re-solve from there
-//!   for a short budget with the edges decided so far kept (and a few short repair
-//!   rounds where a new edge cannot be planned), and coordinate again.
+//!   (two new edges) and judged.
+//!
+//! Every candidate is coordinated with the thorough choice of acquire points and
+//! priority ([`Effort::Thorough`], milliseconds once the swept queries are known): the
+//! quick one misjudges plans by seconds (a p4 plan: 31.8 s quick, 25.7 s thorough).
 //!
 //! New edges are planned by the pipeline's planner under the search's deadline.
 //! A candidate is kept only when its objective is lower and it leaves no conflict
-//! unresolved and no segment unplanned; otherwise the problem is restored (edges
+//! unresolved and no segment unplanned; otherwise it is dropped (edges
 //! decided on the way stay decided: their costs are true). The swept queries of every
 //! evaluation go through one [`ConflictMemo`], so only the new segment pairs are
 //! queried. Every solution it returns is coordinated by [`coordinate_memo`], so it
@@ -40,9 +50,8 @@ use crate::geom::Joints;
 use crate::solution::{PathPoint, PointKind, Solution};
 use crate::solve::eval::Weights;
 use crate::solve::instance::{NodeCost, NodeId, Plan};
-use crate::solve::pipeline::{decide_edges, failed_edges, resume, EdgePlanner, PipelineOptions, PipelineResult, UNPLANNABLE_COST};
+use crate::solve::pipeline::{decide_edges, failed_edges, EdgePlanner, PipelineResult, UNPLANNABLE_COST};
 use crate::solve::problem::Problem;
-use crate::solve::sequence::SolverOptions;
 use crate::solve::stop::Stop;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -51,9 +60,8 @@ use std::time::Instant;
 /// (iteration-limited, reproducible runs).
 pub const MAX_EVALUATIONS: usize = 24;
 
-/// Shortest and longest budget of one re-solve after targets changed robots (seconds).
-const MIN_STEP_SECONDS: f64 = 0.5;
-const MAX_STEP_SECONDS: f64 = 3.0;
+/// Least time left (seconds) for which targets are still moved to other robots.
+const MIN_MOVE_SECONDS: f64 = 0.5;
 
 /// Targets moved at once at most, and the least intrusion score (share of a
 /// neighbour's path elements in conflict) of a target moved in a batch.
@@ -67,12 +75,15 @@ const CONFIG_TARGETS: usize = 6;
 const CONFIG_CANDIDATES: usize = 24;
 const CONFIG_TRIES: usize = 3;
 
+/// Most other starts of one robot's tour tried per round (those adding the least motion).
+const TOUR_STARTS: usize = 4;
+
 /// Most intrusive targets per round moved to the start or the end of their tour.
 const MOVE_TARGETS: usize = 6;
 
-/// Repair rounds of a re-solve (after targets changed robots) whose plan has an edge the
-/// roadmap cannot give.
-const RESOLVE_REPAIR_ROUNDS: usize = 3;
+/// Rounds in which the moved targets whose new edges cannot be planned are inserted
+/// elsewhere.
+const INSERTION_REPAIRS: usize = 3;
 
 /// Seconds left before `stop`'s deadline (infinite without one); `None` when cancelled.
 fn time_left(stop: &Stop) -> Option<f64> {
@@ -118,10 +129,6 @@ pub struct SearchInput<'a, P: EdgePlanner> {
     pub planner: &'a P,
     /// The objective's weights.
     pub weights: Weights,
-    /// The solver options of the run (seed, threads, progress).
-    pub opts: &'a SolverOptions,
-    /// The pipeline settings (solver, rounds); `seconds` is set per re-solve.
-    pub popts: &'a PipelineOptions,
     /// Turns a pipeline state into an uncoordinated solution (via points, times).
     pub build: &'a (dyn Fn(&Problem, &PipelineResult) -> Solution + Sync),
 }
@@ -134,8 +141,8 @@ fn score(solution: &Solution, report: &CoordReport, outcome: &PipelineResult) ->
 }
 
 /// Runs the search from `outcome` (the plan planned robot by robot) until `stop` or,
-/// without a deadline, [`MAX_EVALUATIONS`] candidates. `problem` ends as the kept
-/// plan's problem (targets taken from robots stay taken).
+/// without a deadline, [`MAX_EVALUATIONS`] candidates. `problem` keeps the edge costs
+/// decided on the way.
 pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Problem, outcome: PipelineResult, stop: &Stop) -> Result<Aware, String> {
     let memo = &ConflictMemo::new();
     let evaluate = |problem: &Problem, outcome: &PipelineResult| coordinated(input, problem, outcome, memo);
@@ -151,6 +158,18 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     let mut tried_configurations: std::collections::HashSet<(usize, usize, NodeId)> = std::collections::HashSet::new();
     'search: loop {
         let mut improved = false;
+        // First targets that reach into a neighbour's motion go to other robots (the
+        // change with the most to gain, judged without a re-solve so that it costs
+        // about one evaluation): the targets on the wrong side of a robot pair with a
+        // long wait together, else the most intrusive one alone.
+        let reassigned = match reassign_step(input, problem, &mut best, &mut search.kept, &mut tried, stop, &mut trial)? {
+            Reassigned::OutOfBudget => break,
+            Reassigned::NothingLeft => false,
+            Reassigned::Tried(better) => {
+                improved |= better;
+                true
+            }
+        };
         // Tour changes of the robots that wait, most waiting first, then of the robots
         // they share conflicts with (whose stretches decide when the zones are free):
         // reversed (no new edge) and started at another target (three new edges each).
@@ -160,7 +179,15 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
             if n >= 2 {
                 changes.push(TourChange::Reverse);
             }
-            changes.extend((1..n).map(TourChange::StartAt));
+            // Started elsewhere: the starts that add the least motion (two new edges
+            // through home replace two old ones).
+            let route = &best.outcome.result.plan.routes[r];
+            let inst = &problem.instance;
+            let depot = inst.vehicles[r].depot.unwrap_or(0);
+            let through_home = |k: usize| inst.cost.cost(r, route.nodes[k - 1], depot) + inst.cost.cost(r, depot, route.nodes[k]) - inst.cost.cost(r, route.nodes[k - 1], route.nodes[k]);
+            let mut starts: Vec<(f64, usize)> = (1..n).map(|k| (through_home(k), k)).collect();
+            starts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            changes.extend(starts.into_iter().take(TOUR_STARTS).map(|(_, k)| TourChange::StartAt(k)));
             let plans: Vec<(String, Plan)> = changes.into_iter().map(|change| (change.describe(&input.cell.robots[r].name), change.applied(&best.outcome.result.plan, r))).collect();
             let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
             improved |= better;
@@ -207,69 +234,109 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
                 break 'search;
             }
         }
-        // Then targets that reach into a neighbour's motion go elsewhere: first every
-        // target at least half as intrusive as the worst (a batch, as a territory),
-        // then one at a time.
-        let ranked: Vec<((usize, usize), f64)> = intrusive_targets(input.cell, problem, &best).into_iter().filter(|(c, _)| !tried.contains(&vec![*c])).collect();
-        let Some(&(_, top)) = ranked.first() else {
-            if improved {
-                continue;
-            }
-            break;
-        };
-        let batch: Vec<(usize, usize)> = ranked.iter().filter(|(_, x)| *x >= (0.5 * top).max(BATCH_MIN_SCORE)).map(|(c, _)| *c).take(BATCH_MAX).collect();
-        let single = vec![ranked[0].0];
-        let moves = if batch.len() > 1 && !tried.contains(&batch) { batch } else { single };
-        tried.push(moves.clone());
-        let Some(left) = time_left(stop) else { break };
-        if left < MIN_STEP_SECONDS || out_of_budget(trial.evaluations) {
+        if !improved && !reassigned {
             break;
         }
-        let Some(initial) = moves.iter().try_fold(best.outcome.result.plan.clone(), |plan, &(r, t)| reassign(problem, &plan, r, t)) else { continue };
-        let taken: Vec<Vec<NodeId>> = moves.iter().map(|&(r, t)| std::mem::take(&mut problem.instance.vehicles[r].options[t])).collect();
-        let step = if left.is_finite() { (left / 3.0).clamp(MIN_STEP_SECONDS, MAX_STEP_SECONDS) } else { MAX_STEP_SECONDS };
-        // Without a deadline (an iteration-limited run) the re-solve is limited by
-        // iterations only, so that the run is reproducible.
-        let step_stop = stop.part(stop.deadline.map(|_| step));
-        // An edge the roadmap cannot give is steered around in short repair rounds.
-        let popts = PipelineOptions { seconds: step, repair_rounds: RESOLVE_REPAIR_ROUNDS, ..input.popts.clone() };
-        let cand = resume(problem, input.world, input.planner, input.weights, &step_stop, input.opts, &popts, best.outcome.clone(), initial).map_err(|e| e.to_string())?;
-        let (s, rep) = evaluate(problem, &cand)?;
-        trial.evaluations += 1;
-        if score(&s, &rep, &cand) < score(&best.solution, &best.report, &best.outcome) {
-            for &(r, t) in &moves {
-                let to = owner(&cand.result.plan, t).map_or("?", |o| input.cell.robots[o].name.as_str());
-                search.kept.push(format!("{}: {} → {to}", input.cell.targets[t].id, input.cell.robots[r].name));
-            }
-            best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
-        } else {
-            for (&(r, t), opts) in moves.iter().zip(taken) {
-                problem.instance.vehicles[r].options[t] = opts;
-            }
-            // The edges decided on the way stay decided (their costs are in `problem`).
-            for (k, e) in cand.edges {
-                best.outcome.edges.entry(k).or_insert(e);
-            }
-        }
-    }
-    // The kept plan's acquire points and priority chosen with the thorough effort
-    // (its paths stay; every query is in the memo).
-    let mut polished = best.solution.clone();
-    let report = coordinate_memo(input.cell, input.world, &mut polished, Coordination::Aware, Some(memo), Effort::Thorough)?;
-    if polished.objective < best.solution.objective {
-        best.solution = polished;
-        best.report = report;
     }
     search.evaluations = trial.evaluations;
     best.search = search;
     Ok(best)
 }
 
-/// The solution of a pipeline state, coordinated under `aware` with the quick effort
+/// What one reassignment step came to.
+enum Reassigned {
+    /// No intrusive target is left to move.
+    NothingLeft,
+    /// The budget ran out.
+    OutOfBudget,
+    /// A move was tried (and kept when true).
+    Tried(bool),
+}
+
+/// Moves intrusive targets of `best` to other robots — the first batch not tried yet of
+/// a robot pair with a planned wait ([`blocked_by`], [`foreign_intruders`]; each to a
+/// robot with a nearer base), else the most intrusive target not tried alone — plans
+/// the new edges (a target whose new edge fails goes to the next cheapest robot, at
+/// most [`INSERTION_REPAIRS`] times) and keeps the plan when it beats `best`.
+fn reassign_step<P: EdgePlanner>(
+    input: &SearchInput<'_, P>,
+    problem: &mut Problem,
+    best: &mut Aware,
+    kept: &mut Vec<String>,
+    tried: &mut Vec<Vec<(usize, usize)>>,
+    stop: &Stop,
+    trial: &mut Trial<'_>,
+) -> Result<Reassigned, String> {
+    // A robot that waits long for one neighbour: the targets of the two on the wrong
+    // side of the pair whose visits reach into the other's path go elsewhere together.
+    let batch = blocked_by(best).into_iter().map(|(_, w, o)| foreign_intruders(input.cell, problem, best, [w, o])).find(|batch| !batch.is_empty() && !tried.contains(batch));
+    let territorial = batch.is_some();
+    let moves = match batch {
+        Some(batch) => batch,
+        None => {
+            let Some(&(first, _)) = intrusive_targets(input.cell, problem, best).iter().find(|(c, _)| !tried.contains(&vec![*c])) else { return Ok(Reassigned::NothingLeft) };
+            vec![first]
+        }
+    };
+    tried.push(moves.clone());
+    let Some(left) = time_left(stop) else { return Ok(Reassigned::OutOfBudget) };
+    if left < MIN_MOVE_SECONDS || (trial.out_of_budget)(trial.evaluations) {
+        return Ok(Reassigned::OutOfBudget);
+    }
+    // A batch's targets go to robots whose bases are nearer to them; a single target to
+    // any other robot.
+    let from_base = |r: usize, t: usize| input.cell.robots[r].base.translation.distance(input.cell.targets[t].pose.translation);
+    let receives = |o: usize, r: usize, t: usize| o != r && (!territorial || from_base(o, t) < from_base(r, t));
+    let Some(mut plan) = moves.iter().try_fold(best.outcome.result.plan.clone(), |plan, &(r, t)| inserted_cheapest(problem, &plan, t, |o| receives(o, r, t))) else {
+        return Ok(Reassigned::Tried(false));
+    };
+    // The new edges planned; a moved target with an edge its new robot cannot plan goes
+    // to the next cheapest robot (back to its own when no other is left).
+    let mut refused: std::collections::HashSet<(usize, usize)> = std::collections::HashSet::new();
+    let origin = |t: usize| moves.iter().find(|m| m.1 == t).map(|m| m.0);
+    for round in 0..=INSERTION_REPAIRS {
+        let (decided, planned) = decide_edges(problem, input.world, input.planner, &plan, &mut best.outcome.edges, trial.ordered);
+        best.outcome.edges_checked += decided;
+        best.outcome.edges_planned += planned;
+        let failed = failed_edges(&plan, &best.outcome.edges);
+        if failed.is_empty() {
+            break;
+        }
+        let nodes: &Problem = problem;
+        let stuck: Vec<(usize, usize)> =
+            failed.iter().flat_map(|&(r, a, b)| [a, b].into_iter().filter_map(move |n| nodes.target_of(r, n).map(|t| (r, t)))).filter(|&(r, t)| origin(t).is_some_and(|o| o != r)).collect();
+        if stuck.is_empty() || round == INSERTION_REPAIRS || (trial.out_of_budget)(trial.evaluations) {
+            return Ok(Reassigned::Tried(false));
+        }
+        refused.extend(stuck.iter().copied());
+        for &(_, t) in &stuck {
+            let home = origin(t).unwrap_or(usize::MAX);
+            let elsewhere = inserted_cheapest(problem, &plan, t, |o| receives(o, home, t) && !refused.contains(&(o, t)));
+            let Some(next) = elsewhere.or_else(|| inserted_cheapest(problem, &plan, t, |o| o == home)) else { return Ok(Reassigned::Tried(false)) };
+            plan = next;
+        }
+    }
+    let Some(cand) = with_plan(problem, input, &mut best.outcome, plan, trial.ordered) else { return Ok(Reassigned::Tried(false)) };
+    let (s, rep) = (trial.evaluate)(problem, &cand)?;
+    trial.evaluations += 1;
+    if score(&s, &rep, &cand) >= score(&best.solution, &best.report, &best.outcome) {
+        return Ok(Reassigned::Tried(false));
+    }
+    for &(r, t) in &moves {
+        match owner(&cand.result.plan, t) {
+            Some(to) if to != r => kept.push(format!("{}: {} → {}", input.cell.targets[t].id, input.cell.robots[r].name, input.cell.robots[to].name)),
+            _ => {}
+        }
+    }
+    *best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
+    Ok(Reassigned::Tried(true))
+}
+
+/// The solution of a pipeline state, coordinated under `aware` with the thorough effort
 /// (swept queries through `memo`), and its coordination report.
 fn coordinated<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &Problem, outcome: &PipelineResult, memo: &ConflictMemo) -> Result<(Solution, CoordReport), String> {
     let mut s = (input.build)(problem, outcome);
-    let r = coordinate_memo(input.cell, input.world, &mut s, Coordination::Aware, Some(memo), Effort::Quick)?;
+    let r = coordinate_memo(input.cell, input.world, &mut s, Coordination::Aware, Some(memo), Effort::Thorough)?;
     Ok((s, r))
 }
 
@@ -563,6 +630,51 @@ fn intrusions(best: &Aware, r: usize) -> Vec<Intrusion> {
     out
 }
 
+/// `(wait, waiting robot, robot waited for)` of the coordinated plan, longest first:
+/// each planned wait shared among the other robots of the zones acquired there.
+fn blocked_by(best: &Aware) -> Vec<(f64, usize, usize)> {
+    let sol = &best.solution;
+    let robot = |name: &String| sol.robots.iter().position(|r| &r.name == name);
+    let mut total: std::collections::BTreeMap<(usize, usize), f64> = std::collections::BTreeMap::new();
+    for (w, rp) in sol.robots.iter().enumerate() {
+        for p in rp.path.iter().filter(|p| p.wait > 0.0) {
+            let others: Vec<usize> = p.acquire.iter().filter_map(|z| sol.interlocks.iter().find(|i| &i.zone == z)).flat_map(|i| i.robots.iter().filter_map(robot)).filter(|&o| o != w).collect();
+            for &o in &others {
+                *total.entry((w, o)).or_default() += p.wait / others.len() as f64;
+            }
+        }
+    }
+    let mut out: Vec<(f64, usize, usize)> = total.into_iter().map(|((w, o), t)| (t, w, o)).collect();
+    out.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    out
+}
+
+/// The targets of two robots in conflict, each visited by the one of the two whose
+/// base is further from it, whose visits conflict with the other's path and that
+/// another robot may do: the targets on the wrong side of the pair (its territories
+/// by base distance), as `(robot, target)`, most intrusive first, at most
+/// [`BATCH_MAX`].
+fn foreign_intruders(cell: &Cell, problem: &Problem, best: &Aware, pair: [usize; 2]) -> Vec<(usize, usize)> {
+    let sol = &best.solution;
+    let from_base = |r: usize, t: usize| cell.robots[r].base.translation.distance(cell.targets[t].pose.translation);
+    let mut found: Vec<(f64, usize, usize)> = Vec::new();
+    for (r, other) in [(pair[0], pair[1]), (pair[1], pair[0])] {
+        let path = &sol.robots[r].path;
+        let elements = (2 * sol.robots[other].path.len()).saturating_sub(1).max(1) as f64;
+        for i in intrusions(best, r).into_iter().filter(|i| i.neighbour == other) {
+            let PointKind::Target(id) = &path[i.point].kind else { continue };
+            let Some(t) = cell.target_index(id) else { continue };
+            let score = i.elements.len() as f64 / elements;
+            let movable = problem.instance.vehicles.iter().enumerate().any(|(o, v)| o != r && v.allows(t));
+            if score >= BATCH_MIN_SCORE && from_base(r, t) > from_base(other, t) && movable {
+                found.push((score, r, t));
+            }
+        }
+    }
+    found.sort_by(|x, y| y.0.total_cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+    found.into_iter().take(BATCH_MAX).map(|(_, r, t)| (r, t)).collect()
+}
+
 /// `(robot, target)` pairs of the coordinated plan whose visit (see [`visit_elements`])
 /// conflicts with a neighbour's path, most intrusive first: the share of the
 /// neighbour's path elements (segments and standing points) in conflict with some
@@ -585,19 +697,22 @@ fn intrusive_targets(cell: &Cell, problem: &Problem, best: &Aware) -> Vec<((usiz
     out
 }
 
-/// `plan` with target `t` taken from robot `r` and inserted where it adds the least
-/// motion time into the tour of another robot that may do it (`None` when no other
-/// robot may).
-fn reassign(problem: &Problem, plan: &Plan, r: usize, t: usize) -> Option<Plan> {
+/// `plan` with target `t` taken from its robot and inserted where it adds the least
+/// motion time into the tour of a robot `to_robot` accepts and that may do it (`None`
+/// when no such robot may; the edge costs as the solver sees them, failed edges at
+/// their unplannable cost).
+fn inserted_cheapest(problem: &Problem, plan: &Plan, t: usize, to_robot: impl Fn(usize) -> bool) -> Option<Plan> {
     let inst = &problem.instance;
     let mut out = plan.clone();
-    let route = &mut out.routes[r];
-    let k = route.clusters.iter().position(|&c| c as usize == t)?;
-    route.clusters.remove(k);
-    route.nodes.remove(k);
+    if let Some(from) = owner(plan, t) {
+        let route = &mut out.routes[from];
+        let k = route.clusters.iter().position(|&c| c as usize == t)?;
+        route.clusters.remove(k);
+        route.nodes.remove(k);
+    }
     let mut best: Option<(f64, usize, usize, NodeId)> = None;
     for (o, v) in inst.vehicles.iter().enumerate() {
-        if o == r || !v.allows(t) {
+        if !to_robot(o) || !v.allows(t) {
             continue;
         }
         let depot = v.depot.unwrap_or(0);
@@ -652,13 +767,17 @@ mod tests {
             plan.routes[v].nodes.push(problem.instance.vehicles[v].options[c][0]);
         }
         plan.check(&problem.instance).unwrap();
-        let moved = reassign(&problem, &plan, 0, t).expect("robot 1 may do it");
+        let moved = inserted_cheapest(&problem, &plan, t, |o| o != 0).expect("robot 1 may do it");
         assert_eq!(owner(&moved, t), Some(1));
+        // Back to its robot when only that robot is accepted: the same plan's targets.
+        let back = inserted_cheapest(&problem, &moved, t, |o| o == 0).expect("robot 0 may do it");
+        assert_eq!(owner(&back, t), Some(0));
+        assert_eq!(back.routes.iter().map(|r| r.clusters.len()).sum::<usize>(), cell.targets.len(), "every target once");
         problem.instance.vehicles[0].options[t].clear();
         moved.check(&problem.instance).expect("feasible once robot 0 may not do it");
         // A target only robot 0 may do has nowhere to go.
         let only = (0..cell.targets.len()).find(|&c| !problem.instance.vehicles[1].allows(c) && problem.instance.vehicles[0].allows(c)).unwrap();
-        assert!(reassign(&problem, &plan, 0, only).is_none());
+        assert!(inserted_cheapest(&problem, &plan, only, |o| o != 0).is_none());
     }
 
     #[test]
@@ -691,6 +810,47 @@ mod tests {
         assert_eq!(tour_change_order(&best), vec![1, 0], "then the robot it waits for");
         best.solution.robots[1].path[1].wait = 0.0;
         assert!(tour_change_order(&best).is_empty(), "nobody waits: no tour changes");
+    }
+
+    #[test]
+    fn a_wait_is_charged_to_the_other_robots_of_the_zones_acquired_there() {
+        let (cell, problem) = shared();
+        let home = |r: usize| cell.robots[r].home;
+        let mut solution = crate::solve::coord::tests::solution_of(&cell, &[vec![home(0), home(0), home(0)], vec![home(1), home(1), home(1)]]);
+        solution.interlocks = vec![crate::solution::Interlock { zone: "Z1".into(), robots: vec!["R1".into(), "R2".into()] }];
+        let best = |solution: Solution| Aware { solution, report: CoordReport::default(), outcome: empty_outcome(&problem), search: SearchReport::default() };
+        assert!(blocked_by(&best(solution.clone())).is_empty(), "nobody waits");
+        solution.robots[1].path[1].wait = 0.5;
+        solution.robots[1].path[1].acquire = vec!["Z1".into()];
+        solution.robots[0].path[1].acquire = vec!["Z1".into()];
+        assert_eq!(blocked_by(&best(solution.clone())), vec![(0.5, 1, 0)], "R2 waits 0.5 s for R1; R1 acquires without waiting");
+        solution.robots[0].path[2].wait = 0.8;
+        solution.robots[0].path[2].acquire = vec!["Z1".into()];
+        assert_eq!(blocked_by(&best(solution)), vec![(0.8, 0, 1), (0.5, 1, 0)], "longest first");
+    }
+
+    #[test]
+    fn the_targets_on_the_wrong_side_of_a_pair_are_the_ones_moved_together() {
+        // shared2 with every weld open to both robots (the seam is midway between them).
+        let (mut cell, _) = shared();
+        for t in &mut cell.targets {
+            t.robots = None;
+        }
+        let problem = Problem::build(&cell).expect("every target is reachable");
+        let from_base = |r: usize, t: usize| cell.robots[r].base.translation.distance(cell.targets[t].pose.translation);
+        let both: Vec<usize> = (0..cell.targets.len()).filter(|&t| problem.instance.vehicles.iter().all(|v| v.allows(t))).collect();
+        let near_r2 = *both.iter().find(|&&t| from_base(1, t) < from_base(0, t)).expect("a target nearer R2 both reach");
+        let near_r1 = *both.iter().find(|&&t| from_base(0, t) < from_base(1, t)).expect("a target nearer R1 both reach");
+        let home = |r: usize| cell.robots[r].home;
+        // R1 visits a target nearer R2's base, then one nearer its own; both visits
+        // conflict with R2's path (elements 2 and 6: standing at points 1 and 3).
+        let mut solution = crate::solve::coord::tests::solution_of(&cell, &[vec![home(0); 5], vec![home(1); 3]]);
+        solution.robots[0].path[1].kind = PointKind::Target(cell.targets[near_r2].id.clone());
+        solution.robots[0].path[3].kind = PointKind::Target(cell.targets[near_r1].id.clone());
+        let report = CoordReport { pair_conflicts: vec![([0, 1], vec![(2, 1), (2, 2), (6, 3)])], ..CoordReport::default() };
+        let best = Aware { solution, report, outcome: empty_outcome(&problem), search: SearchReport::default() };
+        assert_eq!(foreign_intruders(&cell, &problem, &best, [0, 1]), vec![(0, near_r2)], "only the visit on R2's side");
+        assert_eq!(foreign_intruders(&cell, &problem, &best, [1, 0]), vec![(0, near_r2)], "either order of the pair");
     }
 
     #[test]
