@@ -156,6 +156,8 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     // (robot, target, configuration) changes judged once: the rest of the plan rarely
     // changes enough between rounds to make a rejected one worth another plan.
     let mut tried_configurations: std::collections::HashSet<(usize, usize, NodeId)> = std::collections::HashSet::new();
+    // Whether every move but the reassignment was judged against the present best.
+    let mut judged = false;
     'search: loop {
         let mut improved = false;
         // First targets that reach into a neighbour's motion go to other robots (the
@@ -170,6 +172,14 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
                 true
             }
         };
+        // The other moves were judged against this very plan last round (same edges,
+        // same verdicts): only another reassignment can change it.
+        if judged && !improved {
+            if !reassigned {
+                break;
+            }
+            continue;
+        }
         // Tour changes of the robots that wait, most waiting first, then of the robots
         // they share conflicts with (whose stretches decide when the zones are free):
         // reversed (no new edge) and started at another target (three new edges each).
@@ -237,6 +247,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
         if !improved && !reassigned {
             break;
         }
+        judged = !improved;
     }
     search.evaluations = trial.evaluations;
     best.search = search;
