@@ -16,7 +16,7 @@
 //! - **change a robot's tour without changing its targets** — the robots that wait,
 //!   most waiting first, then the robots they are in conflict with: reversed (same
 //!   motion time, no new edge) or started at another target (three new edges; the
-//!   [`TOUR_STARTS`] starts that add the least motion): the conflicting stretches come
+//!   four starts that add the least motion): the conflicting stretches come
 //!   at other times, so the zones fall elsewhere on the shared clock; the best change
 //!   per robot is kept;
 //! - **visit an intrusive target first or last**: a target whose *visit* (the standing
