@@ -296,7 +296,7 @@ fn reassign_step<P: EdgePlanner>(
     }
     // A batch's targets go to robots whose bases are nearer to them; a single target to
     // any other robot.
-    let from_base = |r: usize, t: usize| input.cell.robots[r].base.translation.distance(input.cell.targets[t].pose.translation);
+    let from_base = |r: usize, t: usize| base_distance(input.cell, r, t);
     let receives = |o: usize, r: usize, t: usize| o != r && (!territorial || from_base(o, t) < from_base(r, t));
     let Some(mut plan) = moves.iter().try_fold(best.outcome.result.plan.clone(), |plan, &(r, t)| inserted_cheapest(problem, &plan, t, |o| receives(o, r, t))) else {
         return Ok(Reassigned::Tried(false));
@@ -662,12 +662,12 @@ fn blocked_by(best: &Aware) -> Vec<(f64, usize, usize)> {
 
 /// The targets of two robots in conflict, each visited by the one of the two whose
 /// base is further from it, whose visits conflict with the other's path and that
-/// another robot may do: the targets on the wrong side of the pair (its territories
-/// by base distance), as `(robot, target)`, most intrusive first, at most
+/// another robot may do: the targets on the wrong side of the pair (territories by
+/// [`base_distance`]), as `(robot, target)`, most intrusive first, at most
 /// [`BATCH_MAX`].
 fn foreign_intruders(cell: &Cell, problem: &Problem, best: &Aware, pair: [usize; 2]) -> Vec<(usize, usize)> {
     let sol = &best.solution;
-    let from_base = |r: usize, t: usize| cell.robots[r].base.translation.distance(cell.targets[t].pose.translation);
+    let from_base = |r: usize, t: usize| base_distance(cell, r, t);
     let mut found: Vec<(f64, usize, usize)> = Vec::new();
     for (r, other) in [(pair[0], pair[1]), (pair[1], pair[0])] {
         let path = &sol.robots[r].path;
@@ -684,6 +684,12 @@ fn foreign_intruders(cell: &Cell, problem: &Problem, best: &Aware, pair: [usize;
     }
     found.sort_by(|x, y| y.0.total_cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
     found.into_iter().take(BATCH_MAX).map(|(_, r, t)| (r, t)).collect()
+}
+
+/// Distance (metres) from robot `r`'s base to target `t`: which robot of a pair a
+/// target's side of the cell belongs to.
+fn base_distance(cell: &Cell, r: usize, t: usize) -> f64 {
+    cell.robots[r].base.translation.distance(cell.targets[t].pose.translation)
 }
 
 /// `(robot, target)` pairs of the coordinated plan whose visit (see [`visit_elements`])
@@ -848,7 +854,7 @@ mod tests {
             t.robots = None;
         }
         let problem = Problem::build(&cell).expect("every target is reachable");
-        let from_base = |r: usize, t: usize| cell.robots[r].base.translation.distance(cell.targets[t].pose.translation);
+        let from_base = |r: usize, t: usize| base_distance(&cell, r, t);
         let both: Vec<usize> = (0..cell.targets.len()).filter(|&t| problem.instance.vehicles.iter().all(|v| v.allows(t))).collect();
         let near_r2 = *both.iter().find(|&&t| from_base(1, t) < from_base(0, t)).expect("a target nearer R2 both reach");
         let near_r1 = *both.iter().find(|&&t| from_base(0, t) < from_base(1, t)).expect("a target nearer R1 both reach");
