@@ -55,8 +55,8 @@ pub enum Coordination {
     Post,
     /// Waits in the objective: a plan robot by robot with part of the budget, then the
     /// interference-aware search ([`search`]: tours of waiting robots reversed or
-    /// started elsewhere, intrusive targets visited first or last, in other
-    /// configurations or by other robots), every candidate
+    /// started elsewhere or polished for motion, intrusive targets visited elsewhere in
+    /// the tour, in other configurations or by other robots), every candidate
     /// judged by its coordinated objective; the grant priority at equal request times
     /// is chosen among the robot order, the longest robot first and
     /// [`AWARE_RANDOM_RANKS`] random orders.

@@ -8,22 +8,29 @@
 //!   of the zones it waits for), the targets of either robot whose visits conflict
 //!   with the other's path and that lie nearer the other's base (on the wrong side of
 //!   the pair) together, each inserted where it adds the least motion into a robot
-//!   with a nearer base; else the most intrusive target alone into any other robot.
-//!   The new edges are planned at once; a moved target whose new edge cannot be
-//!   planned goes to the next cheapest robot (back to its own when none is left). No
-//!   re-solve: a routing pass around the moved targets, tried, put them back where the
-//!   motion is shortest and the interference largest;
+//!   with a nearer base; else the most intrusive target alone, into each other robot
+//!   that may do it in turn (the cheapest insertion overall tends to land on a light
+//!   robot far away). Each move is judged as inserted and with the tours that gave and
+//!   received targets polished for motion (2-opt, or-opt, the exact configuration
+//!   choice: [`polished_routes`]). The new edges are planned at once; a batch's target
+//!   whose new edge cannot be planned goes to the next cheapest robot (back to its own
+//!   when none is left). No re-solve: a routing pass around the moved targets, tried,
+//!   put them back where the motion is shortest and the interference largest;
 //! - **change a robot's tour without changing its targets** — the robots that wait,
 //!   most waiting first, then the robots they are in conflict with: reversed (same
 //!   motion time, no new edge) or started at another target (three new edges; the
 //!   four starts that add the least motion): the conflicting stretches come
 //!   at other times, so the zones fall elsewhere on the shared clock; the best change
 //!   per robot is kept;
-//! - **visit an intrusive target first or last**: a target whose *visit* (the standing
-//!   at it, the segments into and out of it and the via points at their far ends — the
-//!   gun's approach and departure) reaches into a neighbour's motion, taken out of the
-//!   tour and visited first or last instead (three new edges), when the neighbour
-//!   tends to stand at home;
+//! - **visit intrusive targets elsewhere in the tour**: a target whose *visit* (the
+//!   standing at it, the segments into and out of it and the via points at their far
+//!   ends — the gun's approach and departure) reaches into a neighbour's motion, alone
+//!   and with the intrusive targets next to it in the tour (a block of up to three),
+//!   taken out and visited first or last (while the neighbour tends to stand at home)
+//!   or at the places that add the least motion (while the neighbour works elsewhere);
+//!   three new edges;
+//! - **polish a tour for motion** (most motion first): the moves above trade motion
+//!   for waits, and a later plan may not need the detour any more;
 //! - **another configuration** of an intrusive target: the configurations with the
 //!   least added motion (one per arm posture) are tested, with the gun backed off along
 //!   its axis as an estimate of their approach, against the neighbours' path elements
@@ -52,6 +59,7 @@ use crate::solve::eval::Weights;
 use crate::solve::instance::{NodeCost, NodeId, Plan};
 use crate::solve::pipeline::{decide_edges, failed_edges, EdgePlanner, PipelineResult, UNPLANNABLE_COST};
 use crate::solve::problem::Problem;
+use crate::solve::sequence::takt::polished_routes;
 use crate::solve::stop::Stop;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -198,26 +206,47 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
             let mut starts: Vec<(f64, usize)> = (1..n).map(|k| (through_home(k), k)).collect();
             starts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             changes.extend(starts.into_iter().take(TOUR_STARTS).map(|(_, k)| TourChange::StartAt(k)));
-            let plans: Vec<(String, Plan)> = changes.into_iter().map(|change| (change.describe(&input.cell.robots[r].name), change.applied(&best.outcome.result.plan, r))).collect();
+            let plans: Vec<(String, Plan)> = changes.into_iter().map(|change| (change.describe(&input.cell.robots[r].name, n), change.applied(&best.outcome.result.plan, r))).collect();
             let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
             improved |= better;
             if exhausted {
                 break 'search;
             }
         }
-        // The targets whose visits reach into a neighbour's motion visited first or
-        // last instead, while the neighbour tends to stand at home.
-        for ((r, t), _) in intrusive_targets(input.cell, problem, &best).into_iter().take(MOVE_TARGETS) {
+        // The targets whose visits reach into a neighbour's motion, alone and with the
+        // intrusive targets next to them in the tour, visited elsewhere in it: first or
+        // last (while the neighbour tends to stand at home) or where they add the least
+        // motion (while the neighbour works elsewhere).
+        let ranked = intrusive_targets(input.cell, problem, &best);
+        for &((r, t), _) in ranked.iter().take(MOVE_TARGETS) {
             let route = &best.outcome.result.plan.routes[r];
             let Some(k) = route.clusters.iter().position(|&c| c as usize == t) else { continue };
-            let n = route.clusters.len();
-            let changes = [(k > 0).then_some(TourChange::Move(k, TourEnd::First)), (k + 1 < n).then_some(TourChange::Move(k, TourEnd::Last))];
-            let plans: Vec<(String, Plan)> = changes
-                .into_iter()
-                .flatten()
-                .map(|change| (format!("{} ({})", change.describe(&input.cell.robots[r].name), input.cell.targets[t].id), change.applied(&best.outcome.result.plan, r)))
-                .collect();
+            let intrusive = |c: u32| ranked.iter().any(|&((o, u), _)| o == r && u == c as usize);
+            let mut plans: Vec<(String, Plan)> = Vec::new();
+            for (from, len) in tour_blocks(&route.clusters, k, intrusive) {
+                let ids: Vec<&str> = route.clusters[from..from + len].iter().map(|&c| input.cell.targets[c as usize].id.as_str()).collect();
+                for to in block_destinations(problem, route, r, from, len) {
+                    let change = TourChange::Move { from, len, to };
+                    plans.push((format!("{} ({})", change.describe(&input.cell.robots[r].name, route.clusters.len()), ids.join(" ")), change.applied(&best.outcome.result.plan, r)));
+                }
+            }
             let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
+            improved |= better;
+            if exhausted {
+                break 'search;
+            }
+        }
+        // Tours polished for motion, one robot at a time, most work first: the moves
+        // above and the moved targets leave detours that cost the robot on its own.
+        let mut by_work: Vec<usize> = (0..best.solution.robots.len()).collect();
+        by_work.sort_by(|&a, &b| best.solution.robots[b].motion_time.total_cmp(&best.solution.robots[a].motion_time).then(a.cmp(&b)));
+        for r in by_work {
+            let plan = polished_routes(&problem.instance, input.weights, &best.outcome.result.plan, &[r]);
+            if plan == best.outcome.result.plan {
+                continue;
+            }
+            let label = format!("{}'s tour polished", input.cell.robots[r].name);
+            let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, vec![(label, plan)], &mut trial)?;
             improved |= better;
             if exhausted {
                 break 'search;
@@ -266,9 +295,9 @@ enum Reassigned {
 
 /// Moves intrusive targets of `best` to other robots — the first batch not tried yet of
 /// a robot pair with a planned wait ([`blocked_by`], [`foreign_intruders`]; each to a
-/// robot with a nearer base), else the most intrusive target not tried alone — plans
-/// the new edges (a target whose new edge fails goes to the next cheapest robot, at
-/// most [`INSERTION_REPAIRS`] times) and keeps the plan when it beats `best`.
+/// robot with a nearer base), else the most intrusive target not tried alone, to each
+/// other robot that may do it in turn — plans the new edges ([`moved_plan`]) and keeps
+/// the best plan when it beats `best`.
 fn reassign_step<P: EdgePlanner>(
     input: &SearchInput<'_, P>,
     problem: &mut Problem,
@@ -294,15 +323,66 @@ fn reassign_step<P: EdgePlanner>(
     if left < MIN_MOVE_SECONDS || (trial.out_of_budget)(trial.evaluations) {
         return Ok(Reassigned::OutOfBudget);
     }
-    // A batch's targets go to robots whose bases are nearer to them; a single target to
-    // any other robot.
+    // A batch's targets go to robots whose bases are nearer to them (the cheapest
+    // insertion among them); a single target to each other robot that may do it: the
+    // cheapest insertion overall often lands on a light robot far away whose long legs
+    // reach into everybody's motion.
     let from_base = |r: usize, t: usize| base_distance(input.cell, r, t);
-    let receives = |o: usize, r: usize, t: usize| o != r && (!territorial || from_base(o, t) < from_base(r, t));
-    let Some(mut plan) = moves.iter().try_fold(best.outcome.result.plan.clone(), |plan, &(r, t)| inserted_cheapest(problem, &plan, t, |o| receives(o, r, t))) else {
-        return Ok(Reassigned::Tried(false));
+    let destinations: Vec<Option<usize>> = if territorial {
+        vec![None]
+    } else {
+        let (r, t) = moves[0];
+        problem.instance.vehicles.iter().enumerate().filter(|&(o, v)| o != r && v.allows(t)).map(|(o, _)| Some(o)).collect()
     };
-    // The new edges planned; a moved target with an edge its new robot cannot plan goes
-    // to the next cheapest robot (back to its own when no other is left).
+    let mut found: Option<(Solution, CoordReport, PipelineResult)> = None;
+    // Each move as inserted and with the tours it touched polished for motion (the
+    // inserted targets otherwise cost their receivers seconds of detours).
+    for (to, polish) in destinations.into_iter().flat_map(|to| [(to, false), (to, true)]) {
+        if (trial.out_of_budget)(trial.evaluations) {
+            break;
+        }
+        let receives = |o: usize, r: usize, t: usize| o != r && to.is_none_or(|to| o == to) && (!territorial || from_base(o, t) < from_base(r, t));
+        let Some(cand) = moved_plan(input, problem, best, &moves, &receives, polish, trial) else { continue };
+        let (s, rep) = (trial.evaluate)(problem, &cand)?;
+        trial.evaluations += 1;
+        let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(s, rep, o)| score(s, rep, o));
+        if score(&s, &rep, &cand) < bar {
+            found = Some((s, rep, cand));
+        }
+    }
+    let Some((s, rep, cand)) = found else { return Ok(Reassigned::Tried(false)) };
+    for &(r, t) in &moves {
+        match owner(&cand.result.plan, t) {
+            Some(to) if to != r => kept.push(format!("{}: {} → {}", input.cell.targets[t].id, input.cell.robots[r].name, input.cell.robots[to].name)),
+            _ => {}
+        }
+    }
+    *best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
+    Ok(Reassigned::Tried(true))
+}
+
+/// `best`'s plan with the targets `moves` (`(robot, target)`) each inserted where it
+/// adds the least motion into a robot `receives(robot, from, target)` accepts (with
+/// `polish`, the tours that gave and received targets then polished for motion,
+/// [`polished_routes`]), the new edges planned; a moved target with an edge its new robot cannot plan goes to the
+/// next cheapest robot accepted (in a batch back to its own when none is left), at most
+/// [`INSERTION_REPAIRS`] times. `None` when no plan that runs came of it.
+fn moved_plan<P: EdgePlanner>(
+    input: &SearchInput<'_, P>,
+    problem: &mut Problem,
+    best: &mut Aware,
+    moves: &[(usize, usize)],
+    receives: &dyn Fn(usize, usize, usize) -> bool,
+    polish: bool,
+    trial: &Trial<'_>,
+) -> Option<PipelineResult> {
+    let mut plan = moves.iter().try_fold(best.outcome.result.plan.clone(), |plan, &(r, t)| inserted_cheapest(problem, &plan, t, |o| receives(o, r, t)))?;
+    if polish {
+        let mut touched: Vec<usize> = moves.iter().flat_map(|&(r, t)| [Some(r), owner(&plan, t)]).flatten().collect();
+        touched.sort_unstable();
+        touched.dedup();
+        plan = polished_routes(&problem.instance, input.weights, &plan, &touched);
+    }
     let mut refused: std::collections::HashSet<(usize, usize)> = std::collections::HashSet::new();
     let origin = |t: usize| moves.iter().find(|m| m.1 == t).map(|m| m.0);
     for round in 0..=INSERTION_REPAIRS {
@@ -317,30 +397,17 @@ fn reassign_step<P: EdgePlanner>(
         let stuck: Vec<(usize, usize)> =
             failed.iter().flat_map(|&(r, a, b)| [a, b].into_iter().filter_map(move |n| nodes.target_of(r, n).map(|t| (r, t)))).filter(|&(r, t)| origin(t).is_some_and(|o| o != r)).collect();
         if stuck.is_empty() || round == INSERTION_REPAIRS || (trial.out_of_budget)(trial.evaluations) {
-            return Ok(Reassigned::Tried(false));
+            return None;
         }
         refused.extend(stuck.iter().copied());
         for &(_, t) in &stuck {
             let home = origin(t).unwrap_or(usize::MAX);
             let elsewhere = inserted_cheapest(problem, &plan, t, |o| receives(o, home, t) && !refused.contains(&(o, t)));
-            let Some(next) = elsewhere.or_else(|| inserted_cheapest(problem, &plan, t, |o| o == home)) else { return Ok(Reassigned::Tried(false)) };
-            plan = next;
+            // Back to its own robot only within a batch (the others stay moved).
+            plan = elsewhere.or_else(|| if moves.len() > 1 { inserted_cheapest(problem, &plan, t, |o| o == home) } else { None })?;
         }
     }
-    let Some(cand) = with_plan(problem, input, &mut best.outcome, plan, trial.ordered) else { return Ok(Reassigned::Tried(false)) };
-    let (s, rep) = (trial.evaluate)(problem, &cand)?;
-    trial.evaluations += 1;
-    if score(&s, &rep, &cand) >= score(&best.solution, &best.report, &best.outcome) {
-        return Ok(Reassigned::Tried(false));
-    }
-    for &(r, t) in &moves {
-        match owner(&cand.result.plan, t) {
-            Some(to) if to != r => kept.push(format!("{}: {} → {}", input.cell.targets[t].id, input.cell.robots[r].name, input.cell.robots[to].name)),
-            _ => {}
-        }
-    }
-    *best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
-    Ok(Reassigned::Tried(true))
+    with_plan(problem, input, &mut best.outcome, plan, trial.ordered)
 }
 
 /// The solution of a pipeline state, coordinated under `aware` with the thorough effort
@@ -518,17 +585,12 @@ enum TourChange {
     Reverse,
     /// The same cycle through home started at the k-th target (three new edges).
     StartAt(usize),
-    /// The k-th target taken out and visited at one end of the tour instead (three new
-    /// edges): a visit that reaches into a neighbour's whole motion can only run while
-    /// the neighbour stands at home.
-    Move(usize, TourEnd),
-}
-
-/// The first or the last place of a tour.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum TourEnd {
-    First,
-    Last,
+    /// The `len` targets from position `from` taken out and visited, in their order,
+    /// at position `to` of the tour left (0: first; its length: last) — three new
+    /// edges. A visit that reaches into a neighbour's whole motion can only run while
+    /// the neighbour stands at home; one that reaches into part of it, while the
+    /// neighbour works elsewhere.
+    Move { from: usize, len: usize, to: usize },
 }
 
 impl TourChange {
@@ -542,11 +604,11 @@ impl TourChange {
                 route.clusters.rotate_left(k);
                 route.nodes.rotate_left(k);
             }
-            TourChange::Move(k, end) => {
-                let (c, n) = (route.clusters.remove(k), route.nodes.remove(k));
-                let at = if end == TourEnd::First { 0 } else { route.clusters.len() };
-                route.clusters.insert(at, c);
-                route.nodes.insert(at, n);
+            TourChange::Move { from, len, to } => {
+                let clusters: Vec<u32> = route.clusters.drain(from..from + len).collect();
+                let nodes: Vec<NodeId> = route.nodes.drain(from..from + len).collect();
+                route.clusters.splice(to..to, clusters);
+                route.nodes.splice(to..to, nodes);
             }
         }
     }
@@ -558,14 +620,73 @@ impl TourChange {
         out
     }
 
-    fn describe(self, robot: &str) -> String {
+    /// What the change does to `robot`'s tour of `n` targets, in words.
+    fn describe(self, robot: &str, n: usize) -> String {
         match self {
             TourChange::Reverse => format!("{robot} reversed"),
             TourChange::StartAt(k) => format!("{robot} starts at its target {}", k + 1),
-            TourChange::Move(k, TourEnd::First) => format!("{robot} visits its target {} first", k + 1),
-            TourChange::Move(k, TourEnd::Last) => format!("{robot} visits its target {} last", k + 1),
+            TourChange::Move { from, len, to } => {
+                let what = if len == 1 { format!("its target {}", from + 1) } else { format!("its targets {}–{}", from + 1, from + len) };
+                let place = if to == 0 {
+                    "first".to_string()
+                } else if to + len == n {
+                    "last".to_string()
+                } else {
+                    // `to` counts in the tour without the block: the target before it.
+                    let before = if to <= from { to } else { to + len };
+                    format!("after its target {before}")
+                };
+                format!("{robot} visits {what} {place}")
+            }
         }
     }
+}
+
+/// Most targets in one block of intrusive targets moved together ([`tour_blocks`]).
+const BLOCK_MAX: usize = 3;
+
+/// Places tried for a moved block besides the two ends of the tour: those adding the
+/// least motion.
+const BLOCK_PLACES: usize = 3;
+
+/// The stretches of a tour moved for the target at position `k`, as `(from, len)`: the
+/// target alone and, when its neighbours in the tour are `intrusive` too, the run of
+/// such targets around it (at most [`BLOCK_MAX`], the nearer ones first).
+fn tour_blocks(clusters: &[u32], k: usize, intrusive: impl Fn(u32) -> bool) -> Vec<(usize, usize)> {
+    let (mut lo, mut hi) = (k, k + 1);
+    while hi - lo < BLOCK_MAX {
+        let left = lo > 0 && intrusive(clusters[lo - 1]);
+        let right = hi < clusters.len() && intrusive(clusters[hi]);
+        match (left, right) {
+            (_, true) if hi - k <= k - lo || !left => hi += 1,
+            (true, _) => lo -= 1,
+            _ => break,
+        }
+    }
+    let mut out = vec![(k, 1)];
+    if hi - lo > 1 {
+        out.push((lo, hi - lo));
+    }
+    out
+}
+
+/// Where the block `from..from + len` of robot `r`'s `route` is tried instead (places in
+/// the tour without the block): first, last and the [`BLOCK_PLACES`] others that add
+/// the least motion (edge costs as the solver sees them), never its own place.
+fn block_destinations(problem: &Problem, route: &crate::solve::instance::Route, r: usize, from: usize, len: usize) -> Vec<usize> {
+    let inst = &problem.instance;
+    let depot = inst.vehicles[r].depot.unwrap_or(0);
+    let rest: Vec<NodeId> = route.nodes[..from].iter().chain(&route.nodes[from + len..]).copied().collect();
+    let (first, last) = (route.nodes[from], route.nodes[from + len - 1]);
+    let node = |i: usize| if i == 0 || i > rest.len() { depot } else { rest[i - 1] };
+    let added = |to: usize| inst.cost.cost(r, node(to), first) + inst.cost.cost(r, last, node(to + 1)) - inst.cost.cost(r, node(to), node(to + 1));
+    let ends = [0, rest.len()];
+    let mut inner: Vec<(f64, usize)> = (1..rest.len()).map(|to| (added(to), to)).collect();
+    inner.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut out: Vec<usize> = ends.into_iter().chain(inner.into_iter().map(|x| x.1)).filter(|&to| to != from).collect();
+    out.dedup();
+    out.truncate(2 + BLOCK_PLACES);
+    out
 }
 
 /// `base` with `plan` instead of its own: the plan's new edges decided (checked, planned
@@ -910,13 +1031,50 @@ mod tests {
         let mut r = route.clone();
         TourChange::Reverse.apply(&mut r);
         assert_eq!(r, Route { clusters: vec![2, 9, 7, 4], nodes: vec![20, 90, 70, 40] });
-        assert_eq!(TourChange::StartAt(1).describe("R2"), "R2 starts at its target 2");
-        let mut r = route.clone();
-        TourChange::Move(2, TourEnd::First).apply(&mut r);
-        assert_eq!(r, Route { clusters: vec![9, 4, 7, 2], nodes: vec![90, 40, 70, 20] });
-        let mut r = route.clone();
-        TourChange::Move(1, TourEnd::Last).apply(&mut r);
-        assert_eq!(r, Route { clusters: vec![4, 9, 2, 7], nodes: vec![40, 90, 20, 70] });
-        assert_eq!(TourChange::Move(1, TourEnd::Last).describe("R6"), "R6 visits its target 2 last");
+        assert_eq!(TourChange::StartAt(1).describe("R2", 4), "R2 starts at its target 2");
+        let moved = |from: usize, len: usize, to: usize| {
+            let mut r = route.clone();
+            TourChange::Move { from, len, to }.apply(&mut r);
+            r
+        };
+        assert_eq!(moved(2, 1, 0), Route { clusters: vec![9, 4, 7, 2], nodes: vec![90, 40, 70, 20] });
+        assert_eq!(moved(1, 1, 3), Route { clusters: vec![4, 9, 2, 7], nodes: vec![40, 90, 20, 70] });
+        assert_eq!(moved(0, 2, 1), Route { clusters: vec![9, 4, 7, 2], nodes: vec![90, 40, 70, 20] }, "a block keeps its order");
+        assert_eq!(TourChange::Move { from: 1, len: 1, to: 3 }.describe("R6", 4), "R6 visits its target 2 last");
+        assert_eq!(TourChange::Move { from: 2, len: 1, to: 0 }.describe("R6", 4), "R6 visits its target 3 first");
+        assert_eq!(TourChange::Move { from: 0, len: 2, to: 1 }.describe("R6", 4), "R6 visits its targets 1–2 after its target 3");
+        assert_eq!(TourChange::Move { from: 3, len: 1, to: 1 }.describe("R6", 4), "R6 visits its target 4 after its target 1");
+    }
+
+    #[test]
+    fn a_block_is_the_target_with_its_intrusive_neighbours_in_the_tour() {
+        let tour = [10, 11, 12, 13, 14, 15];
+        let intrusive = |set: &'static [u32]| move |c: u32| set.contains(&c);
+        assert_eq!(tour_blocks(&tour, 2, intrusive(&[12])), vec![(2, 1)], "alone");
+        assert_eq!(tour_blocks(&tour, 2, intrusive(&[11, 12, 13, 14])), vec![(2, 1), (1, 3)], "at most three, around it");
+        assert_eq!(tour_blocks(&tour, 0, intrusive(&[10, 11, 12, 13])), vec![(0, 1), (0, 3)], "at the start of the tour");
+        assert_eq!(tour_blocks(&tour, 5, intrusive(&[14, 15])), vec![(5, 1), (4, 2)], "at its end");
+    }
+
+    #[test]
+    fn a_block_goes_to_both_ends_and_the_cheapest_other_places_never_its_own() {
+        let (cell, problem) = shared();
+        let v = &problem.instance.vehicles[0];
+        let own: Vec<usize> = (0..cell.targets.len()).filter(|&t| v.allows(t)).take(7).collect();
+        let route = crate::solve::instance::Route { clusters: own.iter().map(|&t| t as u32).collect(), nodes: own.iter().map(|&t| v.options[t][0]).collect() };
+        for (from, len) in [(0, 1), (2, 2), (6, 1), (3, 3)] {
+            let to = block_destinations(&problem, &route, 0, from, len);
+            let rest = route.clusters.len() - len;
+            assert!(to.len() <= 2 + BLOCK_PLACES && !to.is_empty(), "{from},{len}: {to:?}");
+            assert!(!to.contains(&from), "{from},{len}: its own place {to:?}");
+            assert!(to.iter().all(|&p| p <= rest), "{from},{len}: {to:?}");
+            for end in [0, rest] {
+                assert!(end == from || to.contains(&end), "{from},{len}: end {end} missing from {to:?}");
+            }
+            let mut unique = to.clone();
+            unique.sort_unstable();
+            unique.dedup();
+            assert_eq!(unique.len(), to.len(), "each place once");
+        }
     }
 }

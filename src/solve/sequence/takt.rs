@@ -59,6 +59,22 @@ pub fn solve<C: NodeCost>(inst: &Instance<C>, weights: Weights, stop: &Stop, opt
     (best.1, iterations)
 }
 
+/// `plan` with the tours of `vehicles` polished one by one, their clusters kept: 2-opt
+/// and or-opt (nodes fixed), the exact configuration choice, then 2-opt and or-opt
+/// again — the polish every route of a search gets, for a plan changed elsewhere (the
+/// interference-aware search's moved targets). Deterministic.
+pub fn polished_routes<C: NodeCost>(inst: &Instance<C>, weights: Weights, plan: &Plan, vehicles: &[usize]) -> Plan {
+    let mut search = Search::new(inst, weights, 0);
+    search.load(plan);
+    let m = search.routes.len();
+    for &v in vehicles.iter().filter(|&&v| v < m) {
+        search.improve_route(v);
+        search.reoptimise_nodes(v);
+        search.improve_route(v);
+    }
+    search.plan()
+}
+
 /// The mutable search state of one thread.
 struct Search<'a, C: NodeCost> {
     inst: &'a Instance<C>,
@@ -620,6 +636,35 @@ mod tests {
         vehicles[1].options[1].clear(); // cluster 1: A only
         let service = (0..n).map(|i| 0.05 * (i % 3) as f64).collect();
         Instance::new("tiny".into(), (0..n).map(|i| format!("c{i}")).collect(), service, vehicles, Points(pts), 6, |a, b| (a as f64 - b as f64).abs())
+    }
+
+    #[test]
+    fn polished_routes_keep_each_vehicles_clusters_and_never_add_travel() {
+        let w = Weights { alpha: 1.0, beta: 1.0 };
+        let mut shortened = 0;
+        for seed in 0..20 {
+            let inst = tiny(seed, 7);
+            // A deliberately poor plan: clusters in index order, each on the first
+            // vehicle allowed, its first option.
+            let mut plan = Plan { routes: vec![Route::default(), Route::default()] };
+            for c in 0..inst.n_clusters() {
+                let v = if inst.vehicles[0].options[c].is_empty() { 1 } else { 0 };
+                plan.routes[v].clusters.push(c as u32);
+                plan.routes[v].nodes.push(inst.vehicles[v].options[c][0]);
+            }
+            let out = polished_routes(&inst, w, &plan, &[0]);
+            out.check(&inst).expect("a feasible plan");
+            assert_eq!(out.routes[1], plan.routes[1], "seed {seed}: a vehicle not asked for is untouched");
+            let mut before = plan.routes[0].clusters.clone();
+            let mut after = out.routes[0].clusters.clone();
+            before.sort_unstable();
+            after.sort_unstable();
+            assert_eq!(before, after, "seed {seed}: the same clusters");
+            let (b, a) = (route_travel(&inst, 0, &plan.routes[0].nodes), route_travel(&inst, 0, &out.routes[0].nodes));
+            assert!(a <= b + 1e-12, "seed {seed}: {a} > {b}");
+            shortened += usize::from(a < b - 1e-9);
+        }
+        assert!(shortened > 10, "polishing shortened only {shortened} of 20 poor tours");
     }
 
     /// Exhaustive optimum: every assignment, every order, DP node choice.
