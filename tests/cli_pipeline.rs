@@ -64,15 +64,23 @@ fn solutions_pass_check_and_roadmaps_are_reused() {
     assert_eq!(second.solver.roadmaps_from_cache, Some(3), "the unchanged cell reuses its three roadmaps");
 }
 
-#[test]
-fn aware_is_never_worse_than_post_from_the_same_plan_and_passes_check() {
-    // With an iteration limit both runs plan the same cell to the same plan; `aware`
-    // only keeps changes that lower the coordinated objective.
+/// A temporary folder with a roadmap cache folder and the `shared2` demo cell written
+/// into it (the cell file's path).
+fn shared2_demo() -> (tempfile::TempDir, std::path::PathBuf, String) {
     let dir = tempfile::tempdir().unwrap();
     let cache = dir.path().join("cache");
     let cell = dir.path().join("shared2.cell.json");
     assert!(takt(&["demo", "shared2", "--out", cell.to_str().unwrap()], &cache).status.success());
-    let cell = cell.to_str().unwrap();
+    let cell = cell.to_str().unwrap().to_string();
+    (dir, cache, cell)
+}
+
+#[test]
+fn aware_is_never_worse_than_post_from_the_same_plan_and_passes_check() {
+    // With an iteration limit both runs plan the same cell to the same plan; `aware`
+    // only keeps changes that lower the coordinated objective.
+    let (dir, cache, cell) = shared2_demo();
+    let cell = cell.as_str();
     let mut objective = Vec::new();
     for mode in ["post", "aware"] {
         let sol = dir.path().join(format!("{mode}.json"));
@@ -89,6 +97,27 @@ fn aware_is_never_worse_than_post_from_the_same_plan_and_passes_check() {
         }
     }
     assert!(objective[1] <= objective[0] + 1e-9, "aware {} vs post {}", objective[1], objective[0]);
+}
+
+#[test]
+fn a_timed_aware_run_starts_from_the_better_of_two_routing_plans_and_never_ends_above_it() {
+    let (dir, cache, cell) = shared2_demo();
+    let cell = cell.as_str();
+    let sol = dir.path().join("aware.json");
+    let out = takt(&["solve", cell, "--seconds", "4", "--seed", "2", "--out", sol.to_str().unwrap()], &cache);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let line = stdout.lines().find(|l| l.starts_with("aware search from the best of 2 routing plans")).unwrap_or_else(|| panic!("no line on the routing starts: {stdout}"));
+    let objectives: Vec<f64> =
+        line.split("coordinated objectives ").nth(1).and_then(|rest| rest.split(')').next()).expect("the objectives in brackets").split(" / ").map(|o| o.parse().expect("a number")).collect();
+    assert_eq!(objectives.len(), 2, "{line}");
+    let s = Solution::load(&sol).unwrap();
+    let start = objectives.iter().copied().fold(f64::INFINITY, f64::min);
+    // The objectives are printed to four decimals.
+    assert!(s.objective <= start + 1e-4, "ended at {} above the better start {start}: {line}", s.objective);
+    let check = takt(&["check", cell, sol.to_str().unwrap(), "--json"], &cache);
+    let v: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
+    assert_eq!(v["valid"], true, "{v}");
 }
 
 #[test]

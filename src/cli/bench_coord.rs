@@ -41,7 +41,7 @@ pub fn run(a: &CoordArgs) -> Result<(), CliError> {
     let mut md = String::new();
     let mut searches: Vec<String> = Vec::new();
     let _ = writeln!(md, "# Robot–robot coordination: off / post / aware at equal budget\n");
-    let _ = writeln!(md, "`takt bench coordination --seconds {} --cells {} --seed {}` (per cell: one run planned robot by robot with the whole budget, coordinated `off` and `post`; one `aware` run with the same budget, 40 % of it planning robot by robot and the rest the interference-aware search; each robot planned around the neighbours at home where the cell allows it; `check` is `takt check`'s verdict).\n", a.seconds, a.cells, a.seed);
+    let _ = writeln!(md, "`takt bench coordination --seconds {} --cells {} --seed {}` (per cell: one run planned robot by robot with the whole budget, coordinated `off` and `post`; one `aware` run with the same budget, 40 % of it planning robot by robot in two routing runs of 20 % each (the search starts from the one whose coordinated objective is lower) and the rest the interference-aware search; each robot planned around the neighbours at home where the cell allows it; `check` is `takt check`'s verdict).\n", a.seconds, a.cells, a.seed);
     let _ = writeln!(md, "| cell | mode | cycle alone s | cycle s | total wait s | zones | conflict pairs | unresolved | collision_free | check | robot–robot errors | coord s | check s |");
     let _ = writeln!(md, "|---|---|---:|---:|---:|---:|---:|---:|---|---|---:|---:|---:|");
     for name in a.cells.split(',').map(str::trim).filter(|s| !s.is_empty()) {

@@ -172,8 +172,14 @@ pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind,
     ];
     if let Some(s) = search {
         let kept = if s.kept.is_empty() { "nothing kept".to_string() } else { format!("kept {}", s.kept.join(", ")) };
+        let starts = if s.routing_starts.len() > 1 {
+            let each: Vec<String> = s.routing_starts.iter().map(|o| format!("{o:.4}")).collect();
+            format!(" from the best of {} routing plans (coordinated objectives {})", s.routing_starts.len(), each.join(" / "))
+        } else {
+            String::new()
+        };
         header.push(format!(
-            "aware search: {} coordinated plans, cycle {:.3} s → {:.3} s, objective {:.4} → {:.4}; {kept}",
+            "aware search{starts}: {} coordinated plans, cycle {:.3} s → {:.3} s, objective {:.4} → {:.4}; {kept}",
             s.evaluations, s.start_cycle, solution.cycle_time, s.start_objective, solution.objective
         ));
     }

@@ -1,7 +1,8 @@
 //! The one entry of the whole pipeline after the roadmaps exist: steps 1–3 (the
 //! paper's iteration, [`super::pipeline`]), then the robot–robot coordination stage
 //! under a [`Coordination`] mode — for `aware` the interference-aware search
-//! ([`super::coord::search`]) in the rest of the budget. `takt solve`, `takt bench
+//! ([`super::coord::search`]) in the rest of the budget, from the best of
+//! [`AWARE_STARTS`] routing runs. `takt solve`, `takt bench
 //! coordination` and the app's worker call it; the problem is built once by the caller
 //! ([`super::pipeline::prepare`]).
 
@@ -21,6 +22,11 @@ use std::time::Instant;
 /// Share of the time budget the plan robot by robot gets under `aware` (the search
 /// has the rest); runs limited by iterations plan with the whole budget, as `post`.
 pub const AWARE_PLAN_SHARE: f64 = 0.4;
+
+/// Routing runs that share `aware`'s plan-by-plan budget; the search starts from the
+/// one whose coordinated objective (a plan that runs and no conflict left with a robot
+/// at home first) is lowest.
+pub const AWARE_STARTS: usize = 2;
 
 /// What [`plan_and_coordinate`] produced.
 pub struct Coordinated {
@@ -59,8 +65,36 @@ pub fn plan_and_coordinate(
 ) -> Result<Coordinated, String> {
     let started = Instant::now();
     let share = if mode == Coordination::Aware && stop.max_iterations.is_none() { AWARE_PLAN_SHARE } else { 1.0 };
-    let first = PipelineOptions { seconds: popts.seconds * share, ..popts.clone() };
+    // `aware`: the plan-by-plan share is split over several routing runs (seeds
+    // `seed`, `seed + 1`, …); the search starts from the one whose coordinated plan is
+    // best — how much a plan's robots wait for each other varies from run to run by
+    // more than the search recovers.
+    let starts = if share < 1.0 { AWARE_STARTS } else { 1 };
+    let first = PipelineOptions { seconds: popts.seconds * share / starts as f64, ..popts.clone() };
     let mut outcome = pipeline::run(problem, world, planner, weights, stop, opts, &first).map_err(|e| e.to_string())?;
+    let mut routing_starts = Vec::new();
+    if starts > 1 {
+        let judged = |problem: &Problem, o: &PipelineResult| -> Result<(bool, f64), String> {
+            let mut s = build(problem, o);
+            let r = coordinate(cell, world, &mut s, Coordination::Aware)?;
+            Ok((!o.collision_free() || !r.unresolved.is_empty(), s.objective))
+        };
+        let mut best = judged(problem, &outcome)?;
+        routing_starts.push(best.1);
+        for k in 1..starts {
+            if stop.cancelled() {
+                break;
+            }
+            let seeded = SolverOptions { seed: opts.seed.wrapping_add(k as u64), ..opts.clone() };
+            let other = pipeline::run(problem, world, planner, weights, stop, &seeded, &first).map_err(|e| e.to_string())?;
+            let score = judged(problem, &other)?;
+            routing_starts.push(score.1);
+            if score < best {
+                best = score;
+                outcome = other;
+            }
+        }
+    }
     let left = popts.seconds - started.elapsed().as_secs_f64();
     if !outcome.collision_free() && share < 1.0 && left > 0.0 {
         // The search's share goes to planning first: a plan that runs comes first.
@@ -71,7 +105,8 @@ pub fn plan_and_coordinate(
     if mode == Coordination::Aware && outcome.collision_free() {
         let bounded = planner.bounded(stop.deadline);
         let input = SearchInput { cell, world, planner: &bounded, weights, build };
-        let aware = aware_search(&input, problem, outcome, stop)?;
+        let mut aware = aware_search(&input, problem, outcome, stop)?;
+        aware.search.routing_starts = routing_starts;
         let cycle_alone = build(problem, &aware.outcome).cycle_time;
         return Ok(Coordinated { outcome: aware.outcome, solution: aware.solution, coord: aware.report, cycle_alone, search: Some(aware.search) });
     }

@@ -53,7 +53,8 @@ pub enum Coordination {
     /// Every robot planned on its own (around the neighbours at home), then zones and
     /// waits added.
     Post,
-    /// Waits in the objective: a plan robot by robot with part of the budget, then the
+    /// Waits in the objective: a plan robot by robot with part of the budget (the
+    /// better coordinated of two routing runs), then the
     /// interference-aware search ([`search`]: tours of waiting robots reversed or
     /// started elsewhere or polished for motion, intrusive targets visited elsewhere in
     /// the tour, in other configurations or by other robots), every candidate

@@ -112,6 +112,9 @@ pub struct SearchReport {
     pub start_cycle: f64,
     /// Changes kept, in order ("W011: R1 → R3", "R2 reversed").
     pub kept: Vec<String>,
+    /// Coordinated objectives of the routing plans the search could start from, in the
+    /// order planned (it starts from the lowest; empty when there was one).
+    pub routing_starts: Vec<f64>,
 }
 
 /// The search's result: the best coordinated solution, its coordination report, the
@@ -155,7 +158,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     let memo = &ConflictMemo::new();
     let evaluate = |problem: &Problem, outcome: &PipelineResult| coordinated(input, problem, outcome, memo);
     let (solution, report) = evaluate(problem, &outcome)?;
-    let mut search = SearchReport { evaluations: 0, start_objective: solution.objective, start_cycle: solution.cycle_time, kept: Vec::new() };
+    let mut search = SearchReport { evaluations: 0, start_objective: solution.objective, start_cycle: solution.cycle_time, kept: Vec::new(), routing_starts: Vec::new() };
     let mut best = Aware { solution, report, outcome, search: SearchReport::default() };
     let out_of_budget = |n: usize| stop.cancelled() || stop.deadline.map_or(n >= MAX_EVALUATIONS, |d| Instant::now() >= d);
     let ordered = stop.deadline.is_none();
