@@ -7,7 +7,7 @@
 //! ([`super::pipeline::prepare`]).
 
 use super::coord::search::{aware_search, SearchInput, SearchReport};
-use super::coord::{coordinate, CoordReport, Coordination};
+use super::coord::{coordinate, coordinate_memo, ConflictMemo, CoordReport, Coordination, Effort};
 use super::eval::Weights;
 use super::pipeline::{self, PipelineOptions, PipelineResult};
 use super::plan::Planner;
@@ -73,10 +73,12 @@ pub fn plan_and_coordinate(
     let first = PipelineOptions { seconds: popts.seconds * share / starts as f64, ..popts.clone() };
     let mut outcome = pipeline::run(problem, world, planner, weights, stop, opts, &first).map_err(|e| e.to_string())?;
     let mut routing_starts = Vec::new();
+    // The swept queries of judging the starts are those the search asks first.
+    let memo = ConflictMemo::new();
     if starts > 1 {
         let judged = |problem: &Problem, o: &PipelineResult| -> Result<(bool, f64), String> {
             let mut s = build(problem, o);
-            let r = coordinate(cell, world, &mut s, Coordination::Aware)?;
+            let r = coordinate_memo(cell, world, &mut s, Coordination::Aware, Some(&memo), Effort::Thorough)?;
             Ok((!o.collision_free() || !r.unresolved.is_empty(), s.objective))
         };
         let mut best = judged(problem, &outcome)?;
@@ -105,7 +107,7 @@ pub fn plan_and_coordinate(
     if mode == Coordination::Aware && outcome.collision_free() {
         let bounded = planner.bounded(stop.deadline);
         let input = SearchInput { cell, world, planner: &bounded, weights, build };
-        let mut aware = aware_search(&input, problem, outcome, stop)?;
+        let mut aware = aware_search(&input, problem, outcome, stop, &memo)?;
         aware.search.routing_starts = routing_starts;
         let cycle_alone = build(problem, &aware.outcome).cycle_time;
         return Ok(Coordinated { outcome: aware.outcome, solution: aware.solution, coord: aware.report, cycle_alone, search: Some(aware.search) });

@@ -153,9 +153,9 @@ fn score(solution: &Solution, report: &CoordReport, outcome: &PipelineResult) ->
 
 /// Runs the search from `outcome` (the plan planned robot by robot) until `stop` or,
 /// without a deadline, [`MAX_EVALUATIONS`] candidates. `problem` keeps the edge costs
-/// decided on the way.
-pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Problem, outcome: PipelineResult, stop: &Stop) -> Result<Aware, String> {
-    let memo = &ConflictMemo::new();
+/// decided on the way. The swept queries go through `memo` (one per world and margin;
+/// it may hold those of the start plan already).
+pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Problem, outcome: PipelineResult, stop: &Stop, memo: &ConflictMemo) -> Result<Aware, String> {
     let evaluate = |problem: &Problem, outcome: &PipelineResult| coordinated(input, problem, outcome, memo);
     let (solution, report) = evaluate(problem, &outcome)?;
     let mut search = SearchReport { evaluations: 0, start_objective: solution.objective, start_cycle: solution.cycle_time, kept: Vec::new(), routing_starts: Vec::new() };
@@ -244,7 +244,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
         let mut by_work: Vec<usize> = (0..best.solution.robots.len()).collect();
         by_work.sort_by(|&a, &b| best.solution.robots[b].motion_time.total_cmp(&best.solution.robots[a].motion_time).then(a.cmp(&b)));
         for r in by_work {
-            let plan = polished_routes(&problem.instance, input.weights, &best.outcome.result.plan, &[r]);
+            let plan = polished_routes(&problem.instance, &best.outcome.result.plan, &[r]);
             if plan == best.outcome.result.plan {
                 continue;
             }
@@ -345,7 +345,7 @@ fn reassign_step<P: EdgePlanner>(
             break;
         }
         let receives = |o: usize, r: usize, t: usize| o != r && to.is_none_or(|to| o == to) && (!territorial || from_base(o, t) < from_base(r, t));
-        let Some(cand) = moved_plan(input, problem, best, &moves, &receives, polish, trial) else { continue };
+        let Some(cand) = moved_plan(input, problem, &mut best.outcome, &moves, &receives, polish, trial) else { continue };
         let (s, rep) = (trial.evaluate)(problem, &cand)?;
         trial.evaluations += 1;
         let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(s, rep, o)| score(s, rep, o));
@@ -364,35 +364,41 @@ fn reassign_step<P: EdgePlanner>(
     Ok(Reassigned::Tried(true))
 }
 
-/// `best`'s plan with the targets `moves` (`(robot, target)`) each inserted where it
+/// `base`'s plan with the targets `moves` (`(robot, target)`) each inserted where it
 /// adds the least motion into a robot `receives(robot, from, target)` accepts (with
 /// `polish`, the tours that gave and received targets then polished for motion,
-/// [`polished_routes`]), the new edges planned; a moved target with an edge its new robot cannot plan goes to the
-/// next cheapest robot accepted (in a batch back to its own when none is left), at most
+/// [`polished_routes`]; `None` when that changes nothing, the plan as inserted being
+/// the other candidate), the new edges planned (remembered in `base`'s edges); a moved
+/// target with an edge its new robot cannot plan goes to the next cheapest robot
+/// accepted (in a batch back to its own when none is left), at most
 /// [`INSERTION_REPAIRS`] times. `None` when no plan that runs came of it.
 fn moved_plan<P: EdgePlanner>(
     input: &SearchInput<'_, P>,
     problem: &mut Problem,
-    best: &mut Aware,
+    base: &mut PipelineResult,
     moves: &[(usize, usize)],
     receives: &dyn Fn(usize, usize, usize) -> bool,
     polish: bool,
     trial: &Trial<'_>,
 ) -> Option<PipelineResult> {
-    let mut plan = moves.iter().try_fold(best.outcome.result.plan.clone(), |plan, &(r, t)| inserted_cheapest(problem, &plan, t, |o| receives(o, r, t)))?;
+    let mut plan = moves.iter().try_fold(base.result.plan.clone(), |plan, &(r, t)| inserted_cheapest(problem, &plan, t, |o| receives(o, r, t)))?;
     if polish {
         let mut touched: Vec<usize> = moves.iter().flat_map(|&(r, t)| [Some(r), owner(&plan, t)]).flatten().collect();
         touched.sort_unstable();
         touched.dedup();
-        plan = polished_routes(&problem.instance, input.weights, &plan, &touched);
+        let polished = polished_routes(&problem.instance, &plan, &touched);
+        if polished == plan {
+            return None;
+        }
+        plan = polished;
     }
     let mut refused: std::collections::HashSet<(usize, usize)> = std::collections::HashSet::new();
     let origin = |t: usize| moves.iter().find(|m| m.1 == t).map(|m| m.0);
     for round in 0..=INSERTION_REPAIRS {
-        let (decided, planned) = decide_edges(problem, input.world, input.planner, &plan, &mut best.outcome.edges, trial.ordered);
-        best.outcome.edges_checked += decided;
-        best.outcome.edges_planned += planned;
-        let failed = failed_edges(&plan, &best.outcome.edges);
+        let (decided, planned) = decide_edges(problem, input.world, input.planner, &plan, &mut base.edges, trial.ordered);
+        base.edges_checked += decided;
+        base.edges_planned += planned;
+        let failed = failed_edges(&plan, &base.edges);
         if failed.is_empty() {
             break;
         }
@@ -410,7 +416,7 @@ fn moved_plan<P: EdgePlanner>(
             plan = elsewhere.or_else(|| if moves.len() > 1 { inserted_cheapest(problem, &plan, t, |o| o == home) } else { None })?;
         }
     }
-    with_plan(problem, input, &mut best.outcome, plan, trial.ordered)
+    with_plan(problem, input, base, plan, trial.ordered)
 }
 
 /// The solution of a pipeline state, coordinated under `aware` with the thorough effort

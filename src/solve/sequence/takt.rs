@@ -62,9 +62,11 @@ pub fn solve<C: NodeCost>(inst: &Instance<C>, weights: Weights, stop: &Stop, opt
 /// `plan` with the tours of `vehicles` polished one by one, their clusters kept: 2-opt
 /// and or-opt (nodes fixed), the exact configuration choice, then 2-opt and or-opt
 /// again — the polish every route of a search gets, for a plan changed elsewhere (the
-/// interference-aware search's moved targets). Deterministic.
-pub fn polished_routes<C: NodeCost>(inst: &Instance<C>, weights: Weights, plan: &Plan, vehicles: &[usize]) -> Plan {
-    let mut search = Search::new(inst, weights, 0);
+/// interference-aware search's moved targets). Deterministic; travel only, so no
+/// weights.
+pub fn polished_routes<C: NodeCost>(inst: &Instance<C>, plan: &Plan, vehicles: &[usize]) -> Plan {
+    // The route polish reads edge costs only: the search's weights never enter.
+    let mut search = Search::new(inst, Weights { alpha: 1.0, beta: 1.0 }, 0);
     search.load(plan);
     let m = search.routes.len();
     for &v in vehicles.iter().filter(|&&v| v < m) {
@@ -640,7 +642,6 @@ mod tests {
 
     #[test]
     fn polished_routes_keep_each_vehicles_clusters_and_never_add_travel() {
-        let w = Weights { alpha: 1.0, beta: 1.0 };
         let mut shortened = 0;
         for seed in 0..20 {
             let inst = tiny(seed, 7);
@@ -652,7 +653,7 @@ mod tests {
                 plan.routes[v].clusters.push(c as u32);
                 plan.routes[v].nodes.push(inst.vehicles[v].options[c][0]);
             }
-            let out = polished_routes(&inst, w, &plan, &[0]);
+            let out = polished_routes(&inst, &plan, &[0]);
             out.check(&inst).expect("a feasible plan");
             assert_eq!(out.routes[1], plan.routes[1], "seed {seed}: a vehicle not asked for is untouched");
             let mut before = plan.routes[0].clusters.clone();
