@@ -171,7 +171,10 @@ pub(crate) fn planned(a: &SolveArgs, cell: &crate::cell::Cell, kind: SolverKind,
         format!("roadmaps: {from_cache} of {} loaded from the cache; {} segments checked, {} planned around obstacles", cell.robots.len(), outcome.edges_checked, outcome.edges_planned),
     ];
     if let Some(s) = search {
-        let kept = if s.kept.is_empty() { "nothing kept".to_string() } else { format!("kept {}", s.kept.join(", ")) };
+        let kept = match s.last_kept {
+            Some((n, t)) if !s.kept.is_empty() => format!("kept {} (the last at plan {n}, {t:.1} s into the search)", s.kept.join(", ")),
+            _ => "nothing kept".to_string(),
+        };
         let starts = if s.routing_starts.len() > 1 {
             let each: Vec<String> = s.routing_starts.iter().map(|o| format!("{o:.4}")).collect();
             format!(" from the best of {} routing plans (coordinated objectives {})", s.routing_starts.len(), each.join(" / "))

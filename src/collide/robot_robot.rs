@@ -85,13 +85,65 @@ impl World {
             let [p1, p2] = s;
             p1.place(e1, q1);
             p2.place(e2, q2);
-            // Robot 2's base frame seen from robot 1's.
-            let t12 = Frame::from_pose(&e1.base.inverse().mul(&e2.base));
+            let t12 = pair_frame(e1, e2);
             move_placement(p2, &t12);
-            robot_pairs(self, (e1, p1), (e2, p2), m, &t12, hit);
+            robot_pairs(self, (e1, p1), (e2, p2), m, &Inflation::NONE, &t12, hit);
         });
         Some(())
     }
+}
+
+/// Robot 2's base frame seen from robot 1's.
+pub(crate) fn pair_frame(e1: &RobotEntry, e2: &RobotEntry) -> Frame {
+    Frame::from_pose(&e1.base.inverse().mul(&e2.base))
+}
+
+/// What [`robot_pairs`] adds to the margin of each pair: `(f₁·d₁ + f₂·d₂)/2` with the
+/// bodies' (pieces') displacements `d` along whole segments and the fractions `f` of
+/// them the query covers (the swept query's rule, per body and piece instead of one
+/// bound for the whole robot). Empty slices add nothing.
+pub(crate) struct Inflation<'a> {
+    /// Fraction of each robot's segment.
+    pub fraction: [f32; 2],
+    /// Per robot, each body's displacement bound along its whole segment (metres).
+    pub body: [&'a [f32]; 2],
+    /// Per robot, each piece's displacement bound along its whole segment (metres).
+    pub piece: [&'a [f32]; 2],
+}
+
+impl Inflation<'_> {
+    /// No inflation: the plain margin.
+    pub const NONE: Inflation<'static> = Inflation { fraction: [0.0; 2], body: [&[], &[]], piece: [&[], &[]] };
+
+    #[inline]
+    fn of(&self, d: [&[f32]; 2], a: usize, b: usize) -> f32 {
+        let at = |k: usize, i: usize| d[k].get(i).map_or(0.0, |v| v * self.fraction[k]);
+        0.5 * (at(0, a) + at(1, b))
+    }
+}
+
+/// Re-places robot `r` of a swept query only when its configuration changed (the
+/// subdivision halves one segment at a time, so the other's middle repeats).
+pub(crate) fn place_if_moved(p: &mut Placement, last: &mut Option<Joints>, e: &RobotEntry, q: &Joints, to_first: Option<&Frame>) {
+    if last.as_ref() == Some(q) {
+        return;
+    }
+    p.place(e, q);
+    if let Some(t) = to_first {
+        move_placement(p, t);
+    }
+    *last = Some(*q);
+}
+
+/// True when robots 1 and 2, placed (robot 2 already in robot 1's base frame), keep
+/// `m` plus each pair's inflation apart.
+pub(crate) fn placed_clear(world: &World, e1: (&RobotEntry, &Placement), e2: (&RobotEntry, &Placement), m: f32, inflation: &Inflation<'_>, t12: &Frame) -> bool {
+    let mut found = false;
+    robot_pairs(world, e1, e2, m, inflation, t12, &mut |_, _| {
+        found = true;
+        true
+    });
+    !found
 }
 
 /// Re-expresses a placement's boxes in another frame (`t · boxes`).
@@ -108,15 +160,17 @@ fn move_placement(p: &mut Placement, t: &Frame) {
     }
 }
 
-fn robot_pairs(world: &World, (e1, p1): (&RobotEntry, &Placement), (e2, p2): (&RobotEntry, &Placement), m: f32, t12: &Frame, hit: &mut dyn FnMut(usize, usize) -> bool) {
-    let mv = Vec3::splat(m);
+fn robot_pairs(world: &World, (e1, p1): (&RobotEntry, &Placement), (e2, p2): (&RobotEntry, &Placement), m0: f32, inflation: &Inflation<'_>, t12: &Frame, hit: &mut dyn FnMut(usize, usize) -> bool) {
     for (a, ba) in e1.shapes.bodies.iter().enumerate() {
         for (b, bb) in e2.shapes.bodies.iter().enumerate() {
+            let mv = Vec3::splat(m0 + inflation.of(inflation.body, a, b));
             if !aabb_overlap(p1.body_center[a], p1.body_half[a] + mv, p2.body_center[b], p2.body_half[b]) {
                 continue;
             }
             'pieces: for ka in ba.pieces.clone() {
                 for kb in bb.pieces.clone() {
+                    let m = m0 + inflation.of(inflation.piece, ka, kb);
+                    let mv = Vec3::splat(m);
                     if !aabb_overlap(p1.obbs[ka].center, p1.halves[ka] + mv, p2.obbs[kb].center, p2.halves[kb]) {
                         continue;
                     }

@@ -94,6 +94,11 @@ pub(crate) struct RobotShapes {
     /// `r_j`: bound on the distance of any robot point distal to joint `j` from the
     /// joint's axis (metres).
     pub joint_reach: [f64; 6],
+    /// The same bound per body and per piece (0 for the joints it does not move with):
+    /// a body or piece moves at most `Σ_j r_j·|Δq_j|` with its own `r_j`, which is what
+    /// the swept robot–robot query inflates each pair's margin by.
+    pub body_reach: Vec<[f64; 6]>,
+    pub piece_reach: Vec<[f64; 6]>,
     pub tool: ToolModel,
     /// Index of the flange (tip) link.
     pub flange: usize,
@@ -142,8 +147,10 @@ impl RobotShapes {
         if pieces.len() > MAX_PIECES {
             return Err(CollideError::TooLarge { robot: label.robot.into(), model: label.model.into(), what: "the number of collision pieces", count: pieces.len(), limit: MAX_PIECES });
         }
-        let joint_reach = joint_reach(&body_reach(model, &bodies, &pieces));
-        let mut shapes = RobotShapes { bodies, pieces, self_pairs: Vec::new(), skipped_pairs: Vec::new(), joint_reach, tool: tool_model, flange };
+        let piece_reach = piece_reach(model, &bodies, &pieces);
+        let body_reach = body_reach(&pieces, &bodies, &piece_reach);
+        let joint_reach = joint_reach(&body_reach);
+        let mut shapes = RobotShapes { bodies, pieces, self_pairs: Vec::new(), skipped_pairs: Vec::new(), joint_reach, body_reach, piece_reach, tool: tool_model, flange };
         shapes.choose_self_pairs(model, options.self_margin as f32);
         Ok(shapes)
     }
@@ -327,9 +334,9 @@ fn joint_reach(bodies: &[[f64; 6]]) -> [f64; 6] {
 /// For each body and joint `j` proximal to it: a bound on the distance of any point of
 /// the body from the joint's axis, valid in every configuration (0 for the joints the
 /// body does not move with): the largest of its pieces' [`piece_reach`].
-fn body_reach(model: &RobotModel, bodies: &[Body], pieces: &[Piece]) -> Vec<[f64; 6]> {
+fn body_reach(pieces: &[Piece], bodies: &[Body], piece_reach: &[[f64; 6]]) -> Vec<[f64; 6]> {
     let mut reach = vec![[0.0f64; 6]; bodies.len()];
-    for (p, r) in pieces.iter().zip(piece_reach(model, bodies, pieces)) {
+    for (p, r) in pieces.iter().zip(piece_reach) {
         for j in 0..6 {
             reach[p.body][j] = reach[p.body][j].max(r[j]);
         }

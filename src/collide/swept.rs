@@ -7,26 +7,44 @@
 //!
 //! No point of a robot moves more than `D = Σ_j r_j·|Δq_j|` along a joint segment
 //! ([`World::displacement_bound`]; linear in the segment, so a sub-segment of fraction
-//! `f` has `f·D`). Every configuration of a sub-segment is within `D/2` (per robot
-//! point) of the sub-segment's middle configuration. Hence a pair of sub-segments is
-//! **clear** when the two robots at the two middles keep `margin + (D₁ + D₂)/2`
-//! ([`World::robot_robot_clear`]): any pair of configurations of the two sub-segments
-//! then keeps `margin`. Otherwise the sub-segment with the larger `D` is halved and both
-//! halves are examined (depth first). When both sub-segments move at most the
-//! resolution (`SWEPT_RESOLUTION`, 5 mm) and are still not proven clear, the pair is
-//! declared a conflict: the answer is conservative by at most the resolution (a pair
-//! reported in conflict comes within `margin + resolution`; a pair reported clear never
-//! comes within `margin`).
+//! `f` has `f·D`), and no point of one of its pieces more than `d = Σ_j r_{j,k}·|Δq_j|`
+//! with the piece's own reach `r_{j,k}` (0 for the joints it does not move with; the
+//! bases and upper arms move far less than the gun). Every configuration of a
+//! sub-segment puts each piece within `f·d/2` of where it is at the sub-segment's middle
+//! configuration. Hence a pair of sub-segments is **clear** when, at the two middles,
+//! every piece pair `(k, l)` of the two robots keeps `margin + (f₁·d₁ₖ + f₂·d₂ₗ)/2`
+//! (bodies likewise in the broad phase): any pair of configurations of the two
+//! sub-segments then keeps `margin`. Otherwise, when the two middles themselves are
+//! closer than `margin`, the pair is in conflict for certain; else the sub-segment with
+//! the larger `D` is halved and both halves are examined (depth first). When both
+//! sub-segments move at most the resolution (`SWEPT_RESOLUTION`, 5 mm) and are still
+//! not proven clear, the pair is declared a conflict: the answer is conservative by at
+//! most the resolution (a pair reported in conflict comes within `margin + resolution`;
+//! a pair reported clear never comes within `margin`).
 //!
-//! Broad phase: the first test is the two whole segments with the margin inflated by
-//! `(D₁ + D₂)/2`, which the robot–robot query decides first from the bodies' bounding
-//! boxes (the swept bounding boxes of the bodies); far-apart pairs end there.
+//! Broad phase: the first test is the two whole segments (`f = 1`), which the
+//! robot–robot query decides first from the bodies' bounding boxes grown by their
+//! inflated margins (the swept bounding boxes of the bodies); far-apart pairs end there.
+//! Of the two robots' placements only the one whose middle moved is recomputed.
 //!
 //! Allocation-free: the subdivision stack is a fixed array on the call stack.
 
+use super::options::MAX_PIECES;
+use super::robot_robot::{pair_frame, place_if_moved, placed_clear, Inflation};
 use super::world::with_scratch;
 use super::World;
 use crate::geom::Joints;
+
+/// `out[i] = Σ_j reach[i][j]·|b_j − a_j|`: how far body or piece `i` moves at most along
+/// `a → b` (metres, rounded up to f32).
+fn fill_displacements(reach: &[[f64; 6]], a: &Joints, b: &Joints, out: &mut [f32; MAX_PIECES]) {
+    for (o, r) in out.iter_mut().zip(reach) {
+        let v: f64 = (0..6).map(|j| r[j] * (b[j] - a[j]).abs()).sum();
+        // Rounded up: the bound must not shrink in the conversion.
+        let f = v as f32;
+        *o = if f64::from(f) < v { f.next_up() } else { f };
+    }
+}
 
 /// The resolution of the swept queries (metres): sub-segments are no longer halved once
 /// both robots move at most this along them.
@@ -70,36 +88,59 @@ impl World {
             return Some(start);
         }
         let res = SWEPT_RESOLUTION;
-        // (lo1, hi1, lo2, hi2) fractions.
-        let mut stack = [(0.0f64, 0.0f64, 0.0f64, 0.0f64); STACK];
-        stack[0] = (0.0, 1.0, 0.0, 1.0);
-        let mut len = 1usize;
-        let mut tests = 0usize;
-        while len > 0 {
-            len -= 1;
-            let (lo1, hi1, lo2, hi2) = stack[len];
-            let (m1, m2) = (0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
-            let (e1, e2) = (d1 * (hi1 - lo1), d2 * (hi2 - lo2));
-            tests += 1;
-            let (q1, q2) = (lerp(a0, a1, m1), lerp(b0, b1, m2));
-            if self.robot_robot_clear(r1, &q1, r2, &q2, margin + 0.5 * (e1 + e2)) {
-                continue;
+        let (e1, e2) = (&self.robots[r1], &self.robots[r2]);
+        // Each body's and piece's own displacement bound along the whole segments: a
+        // pair of sub-segments is clear when every pair of pieces at the two middles
+        // keeps the margin plus half of what those two pieces move (the module rule,
+        // piece by piece; the bases and upper arms move far less than the gun).
+        let mut d = [[0.0f32; MAX_PIECES]; 4];
+        let [db1, dp1, db2, dp2] = &mut d;
+        fill_displacements(&e1.shapes.body_reach, a0, a1, db1);
+        fill_displacements(&e1.shapes.piece_reach, a0, a1, dp1);
+        fill_displacements(&e2.shapes.body_reach, b0, b1, db2);
+        fill_displacements(&e2.shapes.piece_reach, b0, b1, dp2);
+        let (nb1, np1, nb2, np2) = (e1.shapes.bodies.len(), e1.shapes.pieces.len(), e2.shapes.bodies.len(), e2.shapes.pieces.len());
+        let t12 = pair_frame(e1, e2);
+        let m = margin as f32;
+        with_scratch(|s| {
+            let [p1, p2] = s;
+            let (mut last1, mut last2): (Option<Joints>, Option<Joints>) = (None, None);
+            // (lo1, hi1, lo2, hi2) fractions.
+            let mut stack = [(0.0f64, 0.0f64, 0.0f64, 0.0f64); STACK];
+            stack[0] = (0.0, 1.0, 0.0, 1.0);
+            let mut len = 1usize;
+            let mut tests = 0usize;
+            while len > 0 {
+                len -= 1;
+                let (lo1, hi1, lo2, hi2) = stack[len];
+                let (m1, m2) = (0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
+                let (e1f, e2f) = (d1 * (hi1 - lo1), d2 * (hi2 - lo2));
+                tests += 1;
+                place_if_moved(p1, &mut last1, e1, &lerp(a0, a1, m1), None);
+                place_if_moved(p2, &mut last2, e2, &lerp(b0, b1, m2), Some(&t12));
+                let inflation = Inflation { fraction: [(hi1 - lo1) as f32, (hi2 - lo2) as f32], body: [&db1[..nb1], &db2[..nb2]], piece: [&dp1[..np1], &dp2[..np2]] };
+                if placed_clear(self, (e1, p1), (e2, p2), m, &inflation, &t12) {
+                    continue;
+                }
+                // The two middles themselves too close: a conflict for certain, no need
+                // to halve down to the resolution.
+                let certain = !placed_clear(self, (e1, p1), (e2, p2), m, &Inflation::NONE, &t12);
+                if certain || (e1f <= res && e2f <= res) || tests >= SWEPT_MAX_TESTS || len + 2 > STACK {
+                    return Some(SweptConflict { s1: m1, s2: m2 });
+                }
+                // Halve the one that moves more; the half nearer the other's middle first
+                // is not known, so the second half is examined first (pushed last).
+                if e1f >= e2f {
+                    stack[len] = (lo1, m1, lo2, hi2);
+                    stack[len + 1] = (m1, hi1, lo2, hi2);
+                } else {
+                    stack[len] = (lo1, hi1, lo2, m2);
+                    stack[len + 1] = (lo1, hi1, m2, hi2);
+                }
+                len += 2;
             }
-            if (e1 <= res && e2 <= res) || tests >= SWEPT_MAX_TESTS || len + 2 > STACK {
-                return Some(SweptConflict { s1: m1, s2: m2 });
-            }
-            // Halve the one that moves more; the half nearer the other's middle first
-            // is not known, so the second half is examined first (pushed last).
-            if e1 >= e2 {
-                stack[len] = (lo1, m1, lo2, hi2);
-                stack[len + 1] = (m1, hi1, lo2, hi2);
-            } else {
-                stack[len] = (lo1, hi1, lo2, m2);
-                stack[len + 1] = (lo1, hi1, m2, hi2);
-            }
-            len += 2;
-        }
-        None
+            None
+        })
     }
 
     /// The axis-aligned bounds of every body of robot `robot` at `q` in the cell frame

@@ -115,6 +115,9 @@ pub struct SearchReport {
     /// Coordinated objectives of the routing plans the search could start from, in the
     /// order planned (it starts from the lowest; empty when there was one).
     pub routing_starts: Vec<f64>,
+    /// When the last kept change was found: candidate plans coordinated by then and
+    /// seconds into the search (`None` when nothing was kept).
+    pub last_kept: Option<(usize, f64)>,
 }
 
 /// The search's result: the best coordinated solution, its coordination report, the
@@ -158,11 +161,11 @@ fn score(solution: &Solution, report: &CoordReport, outcome: &PipelineResult) ->
 pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Problem, outcome: PipelineResult, stop: &Stop, memo: &ConflictMemo) -> Result<Aware, String> {
     let evaluate = |problem: &Problem, outcome: &PipelineResult| coordinated(input, problem, outcome, memo);
     let (solution, report) = evaluate(problem, &outcome)?;
-    let mut search = SearchReport { evaluations: 0, start_objective: solution.objective, start_cycle: solution.cycle_time, kept: Vec::new(), routing_starts: Vec::new() };
+    let mut search = SearchReport { start_objective: solution.objective, start_cycle: solution.cycle_time, ..SearchReport::default() };
     let mut best = Aware { solution, report, outcome, search: SearchReport::default() };
     let out_of_budget = |n: usize| stop.cancelled() || stop.deadline.map_or(n >= MAX_EVALUATIONS, |d| Instant::now() >= d);
     let ordered = stop.deadline.is_none();
-    let mut trial = Trial { evaluate: &evaluate, out_of_budget: &out_of_budget, ordered, evaluations: 1 };
+    let mut trial = Trial { evaluate: &evaluate, out_of_budget: &out_of_budget, ordered, evaluations: 1, started: Instant::now(), last_kept: None };
     let mut tried: Vec<Vec<(usize, usize)>> = Vec::new();
     // (robot, target, configuration) changes judged once: the rest of the plan rarely
     // changes enough between rounds to make a rejected one worth another plan.
@@ -282,6 +285,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
         judged = !improved;
     }
     search.evaluations = trial.evaluations;
+    search.last_kept = trial.last_kept;
     best.search = search;
     Ok(best)
 }
@@ -361,6 +365,7 @@ fn reassign_step<P: EdgePlanner>(
         }
     }
     *best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
+    trial.kept_now();
     Ok(Reassigned::Tried(true))
 }
 
@@ -437,6 +442,15 @@ struct Trial<'a> {
     out_of_budget: &'a dyn Fn(usize) -> bool,
     ordered: bool,
     evaluations: usize,
+    started: Instant,
+    last_kept: Option<(usize, f64)>,
+}
+
+impl Trial<'_> {
+    /// Records that a change was kept after the evaluations so far.
+    fn kept_now(&mut self) {
+        self.last_kept = Some((self.evaluations, self.started.elapsed().as_secs_f64()));
+    }
 }
 
 /// Replaces `best` by the best of `plans` (labelled; the label goes to `kept`) when it
@@ -470,6 +484,7 @@ fn keep_best_of<P: EdgePlanner>(
     if let Some((label, a)) = found {
         kept.push(label);
         *best = a;
+        trial.kept_now();
     }
     Ok((better, exhausted))
 }

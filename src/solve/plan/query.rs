@@ -34,6 +34,9 @@ struct Query<'a> {
     in_links: Vec<Link>,
     astar: AStar,
     ids: Vec<u32>,
+    /// The heuristic of every graph node, computed once per round (NaN: not yet): the
+    /// lazy searches of a round ask the same nodes again.
+    heuristic: Vec<f64>,
     stats: PlanStats,
 }
 
@@ -137,6 +140,7 @@ impl<'a> Query<'a> {
             in_links: Vec::new(),
             astar: AStar::new(),
             ids: Vec::new(),
+            heuristic: Vec::new(),
             stats,
         };
         // Departure and approach chains, joined to their ends (checked valid already).
@@ -204,6 +208,9 @@ impl<'a> Query<'a> {
     fn round(&mut self, map: &Roadmap) -> Round {
         self.link(map);
         let (motion, goal) = (&map.motion, self.goal);
+        let n = map.nodes.len();
+        self.heuristic.clear();
+        self.heuristic.resize(n + self.ends.len(), f64::NAN);
         loop {
             if self.limits.stop.reached(self.stats.searches as u64) {
                 return Round::Timeout;
@@ -211,11 +218,14 @@ impl<'a> Query<'a> {
             self.stats.searches += 1;
             let graph = QueryGraph { map, ends: self.ends.len(), out_links: &self.out_links, in_links: &self.in_links };
             let (s, g) = (graph.id(END), graph.id(END | 1));
-            let ends = &self.ends;
-            let n = map.nodes.len();
+            let (ends, cache) = (&self.ends, &mut self.heuristic);
             let h = |v: u32| {
-                let q = if (v as usize) < n { &map.nodes[v as usize] } else { &ends[v as usize - n].0 };
-                motion.time(q, goal)
+                let slot = &mut cache[v as usize];
+                if slot.is_nan() {
+                    let q = if (v as usize) < n { &map.nodes[v as usize] } else { &ends[v as usize - n].0 };
+                    *slot = motion.time(q, goal);
+                }
+                *slot
             };
             let found = self.astar.search(&graph, s, g, h, &mut self.ids);
             self.stats.expanded += self.astar.expanded();
