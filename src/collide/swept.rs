@@ -188,6 +188,41 @@ mod tests {
     }
 
     #[test]
+    fn each_piece_moves_at_most_its_own_bound_which_is_at_most_the_robots() {
+        let cell = facing_pair(3600.0);
+        let w = World::new(&cell).unwrap();
+        let e = &w.robots[0];
+        let sh = &e.shapes;
+        for (p, r) in sh.pieces.iter().zip(&sh.piece_reach) {
+            for (j, (&rp, &rb)) in r.iter().zip(&sh.body_reach[p.body]).enumerate() {
+                assert!(rp <= rb && rb <= sh.joint_reach[j], "piece ≤ body ≤ robot at joint {j}");
+            }
+        }
+        assert!(sh.bodies.iter().zip(&sh.body_reach).any(|(b, r)| b.fixed && r.iter().all(|&v| v == 0.0)), "the base moves with no joint");
+        let mut rng = rand::rngs::StdRng::seed_from_u64(27);
+        let (mut p0, mut p) = (crate::collide::world::Placement::default(), crate::collide::world::Placement::default());
+        let mut d = [0.0f32; MAX_PIECES];
+        let mut tighter = 0;
+        for _ in 0..40 {
+            let a: Joints = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
+            let b: Joints = std::array::from_fn(|_| rng.random_range(-1.5..1.5));
+            fill_displacements(&sh.piece_reach, &a, &b, &mut d);
+            let whole = w.displacement_bound(0, &a, &b);
+            p0.place(e, &a);
+            for k in 1..=8 {
+                let s = k as f64 / 8.0;
+                p.place(e, &lerp(&a, &b, s));
+                for (i, (now, start)) in p.obbs.iter().zip(&p0.obbs).enumerate().take(sh.pieces.len()) {
+                    let moved = (now.center - start.center).length();
+                    assert!(moved <= d[i] * s as f32 + 1e-4, "piece {i} moved {moved} m, bound {}", d[i] * s as f32);
+                }
+            }
+            tighter += d[..sh.pieces.len()].iter().filter(|&&v| f64::from(v) < 0.5 * whole).count();
+        }
+        assert!(tighter > 0, "some pieces move far less than the robot's farthest point");
+    }
+
+    #[test]
     fn swept_agrees_with_dense_sampling() {
         let cell = facing_pair(3600.0);
         let w = World::new(&cell).unwrap();
