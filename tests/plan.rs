@@ -482,3 +482,19 @@ fn roadmaps_report_their_growth() {
     assert_eq!((now.stage, now.nodes, now.edges_checked), (RoadmapStage::Validating, map.node_count(), map.edge_count() - map.edges_in_state(EdgeState::Unknown)));
     assert!(now.edges_checked > 0);
 }
+
+#[test]
+fn a_bounded_planner_gives_up_a_query_past_its_per_query_limit() {
+    let cell = wall_cell();
+    let world = World::new(&cell).unwrap();
+    let limits = QueryLimits { max_nodes: 4000, grow_by: 300, ..limits() };
+    // Three nodes: the path needs the roadmap to grow, which takes far longer than a
+    // microsecond.
+    let planner = Planner::from_roadmaps(&world, vec![Roadmap::build(&cell, &world, 0, &RoadmapParams::with_nodes(3, 1)).unwrap()], limits);
+    let hurried = planner.bounded(None).each_within(1e-6);
+    assert_eq!(hurried.plan(0, &start(), &goal(), [None, None]).status, PlanStatus::Timeout);
+    // No per-query limit (a limit that is no number is none): the same query grows the
+    // roadmap and finds its path.
+    let patient = planner.bounded(None).each_within(f64::NAN);
+    assert_eq!(patient.plan(0, &start(), &goal(), [None, None]).status, PlanStatus::Exact);
+}

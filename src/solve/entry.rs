@@ -6,7 +6,7 @@
 //! coordination` and the app's worker call it; the problem is built once by the caller
 //! ([`super::pipeline::prepare`]).
 
-use super::coord::search::{aware_search, SearchInput, SearchReport};
+use super::coord::search::{aware_search, SearchInput, SearchReport, SEARCH_QUERY_SECONDS};
 use super::coord::{coordinate, coordinate_memo, ConflictMemo, CoordReport, Coordination, Effort};
 use super::eval::Weights;
 use super::pipeline::{self, PipelineOptions, PipelineResult};
@@ -105,7 +105,7 @@ pub fn plan_and_coordinate(
         outcome = pipeline::resume(problem, world, planner, weights, stop, opts, &rest, outcome, plan).map_err(|e| e.to_string())?;
     }
     if mode == Coordination::Aware && outcome.collision_free() {
-        let bounded = planner.bounded(stop.deadline);
+        let bounded = planner.bounded(stop.deadline).each_within(SEARCH_QUERY_SECONDS);
         let input = SearchInput { cell, world, planner: &bounded, weights, build };
         let mut aware = aware_search(&input, problem, outcome, stop, &memo)?;
         aware.search.routing_starts = routing_starts;

@@ -16,6 +16,12 @@
 //!   whose new edge cannot be planned goes to the next cheapest robot (back to its own
 //!   when none is left). No re-solve: a routing pass around the moved targets, tried,
 //!   put them back where the motion is shortest and the interference largest;
+//! - **exchange targets between neighbours**: one of the most intrusive targets goes
+//!   to a neighbour whose path its visit reaches into, and one of that neighbour's
+//!   targets nearest the first robot's base comes back (each where it adds the least
+//!   motion, as inserted and with both tours polished): the loads stay about the same
+//!   — a target moved alone adds all its motion to the receiver — while who works in
+//!   the shared space changes;
 //! - **change a robot's tour without changing its targets** — the robots that wait,
 //!   most waiting first, then the robots they are in conflict with: reversed (same
 //!   motion time, no new edge) or started at another target (three new edges; the
@@ -68,6 +74,13 @@ use std::time::Instant;
 /// (iteration-limited, reproducible runs).
 pub const MAX_EVALUATIONS: usize = 24;
 
+/// Longest one new edge's planning may take in the search (seconds): a query that has
+/// found no path by then gives up, and its edge counts as failed for the rest of the
+/// run (a candidate that needs it is dropped). Without it one hard edge — the roadmap
+/// growing where it has no path — could take the rest of the budget (seen: 10 s of a
+/// 17 s search on one candidate).
+pub const SEARCH_QUERY_SECONDS: f64 = 0.5;
+
 /// Least time left (seconds) for which targets are still moved to other robots.
 const MIN_MOVE_SECONDS: f64 = 0.5;
 
@@ -82,6 +95,11 @@ const BATCH_MIN_SCORE: f64 = 0.1;
 const CONFIG_TARGETS: usize = 6;
 const CONFIG_CANDIDATES: usize = 24;
 const CONFIG_TRIES: usize = 3;
+
+/// Most intrusive targets per round offered in exchange for a neighbour's target, and
+/// the neighbour's targets (nearest the intruder's base) offered for each.
+const EXCHANGE_TARGETS: usize = 3;
+const EXCHANGE_PARTNERS: usize = 2;
 
 /// Most other starts of one robot's tour tried per round (those adding the least motion).
 const TOUR_STARTS: usize = 4;
@@ -172,6 +190,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     let mut tried_configurations: std::collections::HashSet<(usize, usize, NodeId)> = std::collections::HashSet::new();
     // Whether every move but the reassignment was judged against the present best.
     let mut judged = false;
+    let mut tried_exchanges: std::collections::HashSet<[(usize, usize); 2]> = std::collections::HashSet::new();
     'search: loop {
         let mut improved = false;
         // First targets that reach into a neighbour's motion go to other robots (the
@@ -193,6 +212,15 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
                 break;
             }
             continue;
+        }
+        // Intrusive targets exchanged with a target of the neighbour they reach into:
+        // the loads stay about the same (a target moved alone adds all its motion to
+        // the receiver), who works in the shared space changes.
+        let plans = exchanges(input, problem, &mut best, &mut tried_exchanges, &trial);
+        let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
+        improved |= better;
+        if exhausted {
+            break 'search;
         }
         // Tour changes of the robots that wait, most waiting first, then of the robots
         // they share conflicts with (whose stretches decide when the zones are free):
@@ -288,6 +316,49 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     search.last_kept = trial.last_kept;
     best.search = search;
     Ok(best)
+}
+
+/// Candidate plans exchanging targets between robot pairs in conflict: each of the
+/// [`EXCHANGE_TARGETS`] most intrusive targets `t` of a robot `r` goes to a neighbour
+/// `s` whose path its visit conflicts with, and one of the [`EXCHANGE_PARTNERS`] targets
+/// of `s` nearest `r`'s base (that `r` may do) goes to `r`; each inserted where it
+/// adds the least motion, as inserted and with both tours polished ([`moved_plan`],
+/// new edges planned into `best`'s). Each exchange is offered once per search.
+fn exchanges<P: EdgePlanner>(
+    input: &SearchInput<'_, P>,
+    problem: &mut Problem,
+    best: &mut Aware,
+    tried: &mut std::collections::HashSet<[(usize, usize); 2]>,
+    trial: &Trial<'_>,
+) -> Vec<(String, Plan)> {
+    let cell = input.cell;
+    let mut pairs: Vec<[(usize, usize); 2]> = Vec::new();
+    for ((r, t), _) in intrusive_targets(cell, problem, best).into_iter().take(EXCHANGE_TARGETS) {
+        let mut neighbours: Vec<usize> =
+            intrusions(best, r).into_iter().filter(|i| matches!(&best.solution.robots[r].path[i.point].kind, PointKind::Target(id) if cell.target_index(id) == Some(t))).map(|i| i.neighbour).collect();
+        neighbours.sort_unstable();
+        neighbours.dedup();
+        for s in neighbours.into_iter().filter(|&s| problem.instance.vehicles[s].allows(t)) {
+            let mut theirs: Vec<(f64, u32)> =
+                best.outcome.result.plan.routes[s].clusters.iter().filter(|&&u| problem.instance.vehicles[r].allows(u as usize)).map(|&u| (base_distance(cell, r, u as usize), u)).collect();
+            theirs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            pairs.extend(theirs.into_iter().take(EXCHANGE_PARTNERS).map(|(_, u)| [(r, t), (s, u as usize)]).filter(|k| tried.insert(*k)));
+        }
+    }
+    let mut plans = Vec::new();
+    for [(r, t), (s, u)] in pairs {
+        let receives = move |o: usize, from: usize, _: usize| (from == r && o == s) || (from == s && o == r);
+        let label = format!("{} ({}) exchanged with {} ({})", cell.targets[t].id, cell.robots[r].name, cell.targets[u].id, cell.robots[s].name);
+        for polish in [false, true] {
+            if (trial.out_of_budget)(trial.evaluations) {
+                return plans;
+            }
+            if let Some(cand) = moved_plan(input, problem, &mut best.outcome, &[(r, t), (s, u)], &receives, polish, trial) {
+                plans.push((label.clone(), cand.result.plan));
+            }
+        }
+    }
+    plans
 }
 
 /// What one reassignment step came to.

@@ -77,7 +77,7 @@ impl<'w> Planner<'w> {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
         };
-        Bounded { planner: self, limits }
+        Bounded { planner: self, limits, per_query: None }
     }
 
     /// Replaces the limits (a new deadline for the next round, say).
@@ -159,11 +159,25 @@ impl PlanResult {
 pub struct Bounded<'p, 'w> {
     planner: &'p Planner<'w>,
     limits: QueryLimits,
+    per_query: Option<std::time::Duration>,
 }
 
 impl Bounded<'_, '_> {
-    /// A path as [`Planner::plan`], under the deadline.
+    /// A path as [`Planner::plan`], under the deadline (and the per-query limit, when
+    /// set: the query gives up with [`PlanStatus::Timeout`] that long after it began).
     pub fn plan(&self, robot: usize, a: &Joints, b: &Joints, exempt: [Option<usize>; 2]) -> PlanResult {
-        self.planner.plan_with(robot, a, b, exempt, &self.limits)
+        let Some(cap) = self.per_query else { return self.planner.plan_with(robot, a, b, exempt, &self.limits) };
+        let mut limits = self.limits.clone();
+        let end = std::time::Instant::now() + cap;
+        limits.stop.deadline = Some(limits.stop.deadline.map_or(end, |d| d.min(end)));
+        self.planner.plan_with(robot, a, b, exempt, &limits)
+    }
+
+    /// The same planner with every query also giving up `seconds` after it began (a
+    /// search that tries many candidate plans must not spend its budget on one hard
+    /// edge; finite seconds > 0, else no such limit).
+    pub fn each_within(mut self, seconds: f64) -> Self {
+        self.per_query = (seconds.is_finite() && seconds > 0.0).then(|| std::time::Duration::from_secs_f64(seconds.min(1.0e6)));
+        self
     }
 }
