@@ -105,7 +105,9 @@ pub fn plan_and_coordinate(
         outcome = pipeline::resume(problem, world, planner, weights, stop, opts, &rest, outcome, plan).map_err(|e| e.to_string())?;
     }
     if mode == Coordination::Aware && outcome.collision_free() {
-        let bounded = planner.bounded(stop.deadline).each_within(SEARCH_QUERY_SECONDS);
+        // A per-query time limit only for timed runs: iteration-limited runs repeat
+        // themselves exactly, which a wall-clock limit per edge would break.
+        let bounded = if stop.deadline.is_some() { planner.bounded(stop.deadline).each_within(SEARCH_QUERY_SECONDS) } else { planner.bounded(None) };
         let input = SearchInput { cell, world, planner: &bounded, weights, build };
         let mut aware = aware_search(&input, problem, outcome, stop, &memo)?;
         aware.search.routing_starts = routing_starts;

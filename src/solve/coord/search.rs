@@ -78,7 +78,8 @@ pub const MAX_EVALUATIONS: usize = 24;
 /// found no path by then gives up, and its edge counts as failed for the rest of the
 /// run (a candidate that needs it is dropped). Without it one hard edge — the roadmap
 /// growing where it has no path — could take the rest of the budget (seen: 10 s of a
-/// 17 s search on one candidate).
+/// 17 s search on one candidate). Timed runs only: iteration-limited runs, which
+/// repeat themselves, plan without it.
 pub const SEARCH_QUERY_SECONDS: f64 = 0.5;
 
 /// Least time left (seconds) for which targets are still moved to other robots.
