@@ -46,7 +46,7 @@ impl World {
     /// or non-finite joints.
     pub fn displacement_bound(&self, robot: usize, a: &Joints, b: &Joints) -> f64 {
         let Some(r) = self.robots.get(robot) else { return f64::INFINITY };
-        let d: f64 = (0..6).map(|j| r.shapes.joint_reach[j] * (b[j] - a[j]).abs()).sum();
+        let d = reach_displacement(&r.shapes.joint_reach, a, b);
         if d.is_finite() {
             d
         } else {
@@ -161,6 +161,12 @@ impl Iterator for SegmentOrder {
         }
         None
     }
+}
+
+/// `Σ_j r_j·|b_j − a_j|`: how far a point at most `r_j` from each joint axis `j` (distal
+/// to it) moves along the joint segment `a → b` (metres).
+pub(crate) fn reach_displacement(reach: &[f64; 6], a: &Joints, b: &Joints) -> f64 {
+    (0..6).map(|j| reach[j] * (b[j] - a[j]).abs()).sum()
 }
 
 #[cfg(test)]

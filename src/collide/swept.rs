@@ -31,6 +31,7 @@
 
 use super::options::MAX_PIECES;
 use super::robot_robot::{pair_frame, place_if_moved, placed_clear, Inflation};
+use super::segment::reach_displacement;
 use super::world::with_scratch;
 use super::World;
 use crate::geom::Joints;
@@ -39,7 +40,7 @@ use crate::geom::Joints;
 /// `a → b` (metres, rounded up to f32).
 fn fill_displacements(reach: &[[f64; 6]], a: &Joints, b: &Joints, out: &mut [f32; MAX_PIECES]) {
     for (o, r) in out.iter_mut().zip(reach) {
-        let v: f64 = (0..6).map(|j| r[j] * (b[j] - a[j]).abs()).sum();
+        let v = reach_displacement(r, a, b);
         // Rounded up: the bound must not shrink in the conversion.
         let f = v as f32;
         *o = if f64::from(f) < v { f.next_up() } else { f };
@@ -122,10 +123,11 @@ impl World {
                 if placed_clear(self, (e1, p1), (e2, p2), m, &inflation, &t12) {
                     continue;
                 }
-                // The two middles themselves too close: a conflict for certain, no need
-                // to halve down to the resolution.
-                let certain = !placed_clear(self, (e1, p1), (e2, p2), m, &Inflation::NONE, &t12);
-                if certain || (e1f <= res && e2f <= res) || tests >= SWEPT_MAX_TESTS || len + 2 > STACK {
+                // A conflict at the resolution, or the two middles themselves too close:
+                // a conflict for certain, no need to halve down to the resolution (tested
+                // last: not needed where the query ends anyway).
+                let done = (e1f <= res && e2f <= res) || tests >= SWEPT_MAX_TESTS || len + 2 > STACK;
+                if done || !placed_clear(self, (e1, p1), (e2, p2), m, &Inflation::NONE, &t12) {
                     return Some(SweptConflict { s1: m1, s2: m2 });
                 }
                 // Halve the one that moves more; the half nearer the other's middle first
