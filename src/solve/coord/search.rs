@@ -22,6 +22,13 @@
 //!   motion, as inserted and with both tours polished): the loads stay about the same
 //!   — a target moved alone adds all its motion to the receiver — while who works in
 //!   the shared space changes;
+//! - **phase robots apart**: the robots split into an early and a late side (the split
+//!   with the fewest conflicts within one side, and its mirror image), every robot's
+//!   targets whose visits reach into a robot of the other side visited first (early)
+//!   or last (late), both parts of each tour 2-opted for motion; the whole cell at
+//!   once and the robot pairs with the longest waits alone: two neighbours then work
+//!   in their shared space half a cycle apart, where a change of one tour alone moves
+//!   its shared visits onto whatever the neighbour does then;
 //! - **change a robot's tour without changing its targets** — the robots that wait,
 //!   most waiting first, then the robots they are in conflict with: reversed (same
 //!   motion time, no new edge) or started at another target (three new edges; the
@@ -223,6 +230,14 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
         if exhausted {
             break 'search;
         }
+        // Robots in conflict phased apart: their shared visits at opposite ends of the
+        // cycle, all robots at once and the pairs that wait longest alone.
+        let plans = phased_tours(input.cell, problem, &best);
+        let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
+        improved |= better;
+        if exhausted {
+            break 'search;
+        }
         // Tour changes of the robots that wait, most waiting first, then of the robots
         // they share conflicts with (whose stretches decide when the zones are free):
         // reversed (no new edge) and started at another target (three new edges each).
@@ -360,6 +375,96 @@ fn exchanges<P: EdgePlanner>(
         }
     }
     plans
+}
+
+/// Most robot pairs (longest planned waits first) whose two tours are phased apart on
+/// their own ([`phased_tours`]), besides the whole cell at once.
+const PHASED_PAIRS: usize = 2;
+
+/// Candidate plans in which robots in conflict work in their shared space at opposite
+/// ends of the cycle: robots split into an early and a late side (the split with the
+/// fewest conflicting stretch pairs between robots of one side, and its mirror image),
+/// each robot's targets whose visits reach into a robot of the other side visited
+/// first (early) or last (late), both parts of the tour ordered for motion
+/// ([`phased_route`]). One robot's tour changed alone moves its shared visits onto
+/// whatever its neighbours do then; all at once, the visits of two neighbours in
+/// their shared space fall half a cycle apart. Also each of the [`PHASED_PAIRS`]
+/// robot pairs with the longest waits alone, both ways round. Never the present plan.
+fn phased_tours(cell: &Cell, problem: &Problem, best: &Aware) -> Vec<(String, Plan)> {
+    let n = best.solution.robots.len();
+    if !(2..=16).contains(&n) {
+        return Vec::new();
+    }
+    let weight = |pair: [usize; 2]| best.report.pair_conflicts.iter().find(|(p, _)| *p == pair || *p == [pair[1], pair[0]]).map_or(0, |(_, f)| f.len());
+    // Sides as bit masks (a set bit: early); the split with the fewest conflicts
+    // within one side, robot 0 early (the mirror image is the other candidate).
+    let within = |mask: u32| -> usize { best.report.pair_conflicts.iter().filter(|([a, b], _)| (mask >> a & 1) == (mask >> b & 1)).map(|(_, f)| f.len()).sum() };
+    let Some(split) = (0..1u32 << (n - 1)).map(|m| m << 1 | 1).min_by_key(|&m| (within(m), m)) else { return Vec::new() };
+    let all = (1u32 << n) - 1;
+    let mut sides: Vec<(String, u32, u32)> = [split, all & !split].into_iter().map(|m| (String::from("all robots"), m, all)).collect();
+    for (_, w, o) in blocked_by(best).into_iter().filter(|&(_, w, o)| weight([w, o]) > 0).take(PHASED_PAIRS) {
+        let names = format!("{} and {}", cell.robots[w].name, cell.robots[o].name);
+        sides.push((names.clone(), 1 << w, 1 << w | 1 << o));
+        sides.push((names, 1 << o, 1 << w | 1 << o));
+    }
+    let mut out: Vec<(String, Plan)> = Vec::new();
+    for (who, early, changed) in sides {
+        let mut plan = best.outcome.result.plan.clone();
+        for r in (0..n).filter(|&r| changed >> r & 1 == 1) {
+            let first = early >> r & 1 == 1;
+            // Targets whose visits reach into a changed robot of the other side.
+            let shared: Vec<u32> = intrusions(best, r)
+                .into_iter()
+                .filter(|i| changed >> i.neighbour & 1 == 1 && (early >> i.neighbour & 1 == 1) != first)
+                .filter_map(|i| match &best.solution.robots[r].path[i.point].kind {
+                    PointKind::Target(id) => cell.target_index(id).map(|t| t as u32),
+                    _ => None,
+                })
+                .collect();
+            if !shared.is_empty() {
+                plan.routes[r] = phased_route(problem, r, &plan.routes[r], |c| shared.contains(&c), first);
+            }
+        }
+        if plan != best.outcome.result.plan && !out.iter().any(|(_, p)| *p == plan) {
+            let order: Vec<&str> = (0..n).filter(|&r| changed >> r & 1 == 1 && early >> r & 1 == 1).map(|r| cell.robots[r].name.as_str()).collect();
+            out.push((format!("{who} phased (shared space first: {})", order.join(" ")), plan));
+        }
+    }
+    out
+}
+
+/// Robot `r`'s `route` with its targets that are `shared` visited first (`first`) or
+/// last, each part in the tour's present order, then improved for motion by 2-opt
+/// within each part (the edge costs as the solver sees them; the part's ends included,
+/// so each part may also run backwards).
+fn phased_route(problem: &Problem, r: usize, route: &crate::solve::instance::Route, shared: impl Fn(u32) -> bool, first: bool) -> crate::solve::instance::Route {
+    let inst = &problem.instance;
+    let depot = inst.vehicles[r].depot.unwrap_or(0);
+    let pairs: Vec<(u32, NodeId)> = route.clusters.iter().copied().zip(route.nodes.iter().copied()).collect();
+    let (mut front, back): (Vec<_>, Vec<_>) = pairs.into_iter().partition(|&(c, _)| shared(c) == first);
+    let cut = front.len();
+    front.extend(back);
+    let mut tour = front;
+    let node = |tour: &[(u32, NodeId)], i: isize| if i < 0 || i as usize >= tour.len() { depot } else { tour[i as usize].1 };
+    // 2-opt: reversing tour[i..=j] (both in one part) replaces the edges into i and out
+    // of j.
+    let mut improved = true;
+    while improved {
+        improved = false;
+        for (lo, hi) in [(0, cut), (cut, tour.len())] {
+            for i in lo..hi {
+                for j in i + 1..hi {
+                    let (a, b, c, d) = (node(&tour, i as isize - 1), tour[i].1, tour[j].1, node(&tour, j as isize + 1));
+                    let gain = inst.cost.cost(r, a, b) + inst.cost.cost(r, c, d) - inst.cost.cost(r, a, c) - inst.cost.cost(r, b, d);
+                    if gain > 1e-9 {
+                        tour[i..=j].reverse();
+                        improved = true;
+                    }
+                }
+            }
+        }
+    }
+    crate::solve::instance::Route { clusters: tour.iter().map(|x| x.0).collect(), nodes: tour.iter().map(|x| x.1).collect() }
 }
 
 /// What one reassignment step came to.
@@ -1140,6 +1245,86 @@ mod tests {
         assert_eq!(TourChange::Move { from: 2, len: 1, to: 0 }.describe("R6", 4), "R6 visits its target 3 first");
         assert_eq!(TourChange::Move { from: 0, len: 2, to: 1 }.describe("R6", 4), "R6 visits its targets 1–2 after its target 3");
         assert_eq!(TourChange::Move { from: 3, len: 1, to: 1 }.describe("R6", 4), "R6 visits its target 4 after its target 1");
+    }
+
+    /// Robot `r`'s tour over the first `n` targets it may do (first configurations).
+    fn tour_of(cell: &Cell, problem: &Problem, r: usize, n: usize) -> Route {
+        let v = &problem.instance.vehicles[r];
+        let own: Vec<usize> = (0..cell.targets.len()).filter(|&t| v.allows(t)).take(n).collect();
+        Route { clusters: own.iter().map(|&t| t as u32).collect(), nodes: own.iter().map(|&t| v.options[t][0]).collect() }
+    }
+
+    /// Motion time of robot `r`'s tour through home, edge costs as the solver sees them.
+    fn tour_cost(problem: &Problem, r: usize, route: &Route) -> f64 {
+        let inst = &problem.instance;
+        let depot = inst.vehicles[r].depot.unwrap_or(0);
+        let stops: Vec<NodeId> = std::iter::once(depot).chain(route.nodes.iter().copied()).chain(std::iter::once(depot)).collect();
+        stops.windows(2).map(|w| inst.cost.cost(r, w[0], w[1])).sum()
+    }
+
+    #[test]
+    fn a_phased_tour_visits_its_shared_targets_at_one_end_in_no_more_motion_than_partitioned() {
+        let (cell, problem) = shared();
+        let route = tour_of(&cell, &problem, 0, 8);
+        assert_eq!(route.clusters.len(), 8);
+        let shared: Vec<u32> = route.clusters.iter().copied().skip(1).step_by(2).collect();
+        for first in [true, false] {
+            let phased = phased_route(&problem, 0, &route, |c| shared.contains(&c), first);
+            let mut pairs: Vec<(u32, NodeId)> = phased.clusters.iter().copied().zip(phased.nodes.iter().copied()).collect();
+            let mut before: Vec<(u32, NodeId)> = route.clusters.iter().copied().zip(route.nodes.iter().copied()).collect();
+            let (at_front, at_back) = if first { (&phased.clusters[..4], &phased.clusters[4..]) } else { (&phased.clusters[4..], &phased.clusters[..4]) };
+            assert!(at_front.iter().all(|c| shared.contains(c)) && at_back.iter().all(|c| !shared.contains(c)), "first {first}: {:?}", phased.clusters);
+            // The plain partition in the present order is where the 2-opt starts.
+            let (mut plain, rest): (Vec<_>, Vec<_>) = before.iter().copied().partition(|&(c, _)| shared.contains(&c) == first);
+            plain.extend(rest);
+            let plain = Route { clusters: plain.iter().map(|x| x.0).collect(), nodes: plain.iter().map(|x| x.1).collect() };
+            assert!(tour_cost(&problem, 0, &phased) <= tour_cost(&problem, 0, &plain) + 1e-9);
+            pairs.sort_unstable();
+            before.sort_unstable();
+            assert_eq!(pairs, before, "the same targets, each with its configuration");
+        }
+        let none = phased_route(&problem, 0, &route, |_| false, true);
+        assert!(tour_cost(&problem, 0, &none) <= tour_cost(&problem, 0, &route) + 1e-9, "nothing shared: the tour 2-opted");
+    }
+
+    #[test]
+    fn robots_in_conflict_are_phased_apart_both_ways_round() {
+        let (cell, problem) = shared();
+        // Distinct targets per robot (robot 1's from the end of the list).
+        let routes = [tour_of(&cell, &problem, 0, 3), {
+            let v = &problem.instance.vehicles[1];
+            let own: Vec<usize> = (0..cell.targets.len()).rev().filter(|&t| v.allows(t)).take(3).collect();
+            Route { clusters: own.iter().map(|&t| t as u32).collect(), nodes: own.iter().map(|&t| v.options[t][0]).collect() }
+        }];
+        let home = |r: usize| cell.robots[r].home;
+        // Each robot: home, its three targets, home; the visits of the middle targets
+        // (standing at point 2: element 4) conflict with each other.
+        let mut solution = crate::solve::coord::tests::solution_of(&cell, &[vec![home(0); 5], vec![home(1); 5]]);
+        for (r, route) in routes.iter().enumerate() {
+            for (k, &c) in route.clusters.iter().enumerate() {
+                solution.robots[r].path[k + 1].kind = PointKind::Target(cell.targets[c as usize].id.clone());
+            }
+        }
+        let mut outcome = empty_outcome(&problem);
+        outcome.result.plan = Plan { routes: routes.to_vec() };
+        let report = CoordReport { pair_conflicts: vec![([0, 1], vec![(4, 4)])], ..CoordReport::default() };
+        let best = Aware { solution, report, outcome, search: SearchReport::default() };
+        let plans = phased_tours(&cell, &problem, &best);
+        // Nobody waits: no pair alone, only the whole cell, R1 early, then R2 early.
+        assert_eq!(plans.len(), 2, "{:?}", plans.iter().map(|p| &p.0).collect::<Vec<_>>());
+        let (b, e) = (routes[0].clusters[1], routes[1].clusters[1]);
+        let [early, late] = [&plans[0].1, &plans[1].1];
+        assert_eq!(early.routes[0].clusters[0], b, "R1 visits its shared target first");
+        assert_eq!(early.routes[1].clusters.last(), Some(&e), "R2 visits its shared target last");
+        assert_eq!(late.routes[0].clusters.last(), Some(&b));
+        assert_eq!(late.routes[1].clusters[0], e);
+        assert_eq!(plans[0].0, "all robots phased (shared space first: R1)");
+        for (plan, r) in [early, late].into_iter().flat_map(|p| [(p, 0), (p, 1)]) {
+            let (mut now, mut was) = (plan.routes[r].clusters.clone(), routes[r].clusters.clone());
+            now.sort_unstable();
+            was.sort_unstable();
+            assert_eq!(now, was, "R{} keeps its targets", r + 1);
+        }
     }
 
     #[test]
