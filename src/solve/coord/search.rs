@@ -28,7 +28,8 @@
 //!   or last (late), both parts of each tour 2-opted for motion; the whole cell at
 //!   once and the robot pairs with the longest waits alone: two neighbours then work
 //!   in their shared space half a cycle apart, where a change of one tour alone moves
-//!   its shared visits onto whatever the neighbour does then;
+//!   its shared visits onto whatever the neighbour does then; tried on the start plan
+//!   before anything else, and in every round;
 //! - **change a robot's tour without changing its targets** — the robots that wait,
 //!   most waiting first, then the robots they are in conflict with: reversed (same
 //!   motion time, no new edge) or started at another target (three new edges; the
@@ -199,6 +200,9 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     // Whether every move but the reassignment was judged against the present best.
     let mut judged = false;
     let mut tried_exchanges: std::collections::HashSet<[(usize, usize); 2]> = std::collections::HashSet::new();
+    // The start phased first: the reassignments below are then judged on its timing.
+    let plans = phased_tours(input.cell, problem, &best);
+    keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
     'search: loop {
         let mut improved = false;
         // First targets that reach into a neighbour's motion go to other robots (the
