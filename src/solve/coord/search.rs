@@ -411,20 +411,25 @@ fn phased_tours(cell: &Cell, problem: &Problem, best: &Aware) -> Vec<(String, Pl
         sides.push((names.clone(), 1 << w, 1 << w | 1 << o));
         sides.push((names, 1 << o, 1 << w | 1 << o));
     }
+    // Each robot's intrusive visits, the target of each: the same for every candidate.
+    let visits: Vec<Vec<(usize, u32)>> = (0..n)
+        .map(|r| {
+            intrusions(best, r)
+                .into_iter()
+                .filter_map(|i| match &best.solution.robots[r].path[i.point].kind {
+                    PointKind::Target(id) => cell.target_index(id).map(|t| (i.neighbour, t as u32)),
+                    _ => None,
+                })
+                .collect()
+        })
+        .collect();
     let mut out: Vec<(String, Plan)> = Vec::new();
     for (who, early, changed) in sides {
         let mut plan = best.outcome.result.plan.clone();
         for r in (0..n).filter(|&r| changed >> r & 1 == 1) {
             let first = early >> r & 1 == 1;
             // Targets whose visits reach into a changed robot of the other side.
-            let shared: Vec<u32> = intrusions(best, r)
-                .into_iter()
-                .filter(|i| changed >> i.neighbour & 1 == 1 && (early >> i.neighbour & 1 == 1) != first)
-                .filter_map(|i| match &best.solution.robots[r].path[i.point].kind {
-                    PointKind::Target(id) => cell.target_index(id).map(|t| t as u32),
-                    _ => None,
-                })
-                .collect();
+            let shared: Vec<u32> = visits[r].iter().filter(|&&(o, _)| changed >> o & 1 == 1 && (early >> o & 1 == 1) != first).map(|&(_, t)| t).collect();
             if !shared.is_empty() {
                 plan.routes[r] = phased_route(problem, r, &plan.routes[r], |c| shared.contains(&c), first);
             }
@@ -1251,10 +1256,10 @@ mod tests {
         assert_eq!(TourChange::Move { from: 3, len: 1, to: 1 }.describe("R6", 4), "R6 visits its target 4 after its target 1");
     }
 
-    /// Robot `r`'s tour over the first `n` targets it may do (first configurations).
-    fn tour_of(cell: &Cell, problem: &Problem, r: usize, n: usize) -> Route {
+    /// Robot `r`'s tour over the first `n` of `targets` it may do (first configurations).
+    fn tour_of(problem: &Problem, r: usize, targets: impl Iterator<Item = usize>, n: usize) -> Route {
         let v = &problem.instance.vehicles[r];
-        let own: Vec<usize> = (0..cell.targets.len()).filter(|&t| v.allows(t)).take(n).collect();
+        let own: Vec<usize> = targets.filter(|&t| v.allows(t)).take(n).collect();
         Route { clusters: own.iter().map(|&t| t as u32).collect(), nodes: own.iter().map(|&t| v.options[t][0]).collect() }
     }
 
@@ -1269,7 +1274,7 @@ mod tests {
     #[test]
     fn a_phased_tour_visits_its_shared_targets_at_one_end_in_no_more_motion_than_partitioned() {
         let (cell, problem) = shared();
-        let route = tour_of(&cell, &problem, 0, 8);
+        let route = tour_of(&problem, 0, 0..cell.targets.len(), 8);
         assert_eq!(route.clusters.len(), 8);
         let shared: Vec<u32> = route.clusters.iter().copied().skip(1).step_by(2).collect();
         for first in [true, false] {
@@ -1295,11 +1300,7 @@ mod tests {
     fn robots_in_conflict_are_phased_apart_both_ways_round() {
         let (cell, problem) = shared();
         // Distinct targets per robot (robot 1's from the end of the list).
-        let routes = [tour_of(&cell, &problem, 0, 3), {
-            let v = &problem.instance.vehicles[1];
-            let own: Vec<usize> = (0..cell.targets.len()).rev().filter(|&t| v.allows(t)).take(3).collect();
-            Route { clusters: own.iter().map(|&t| t as u32).collect(), nodes: own.iter().map(|&t| v.options[t][0]).collect() }
-        }];
+        let routes = [tour_of(&problem, 0, 0..cell.targets.len(), 3), tour_of(&problem, 1, (0..cell.targets.len()).rev(), 3)];
         let home = |r: usize| cell.robots[r].home;
         // Each robot: home, its three targets, home; the visits of the middle targets
         // (standing at point 2: element 4) conflict with each other.
@@ -1344,9 +1345,7 @@ mod tests {
     #[test]
     fn a_block_goes_to_both_ends_and_the_cheapest_other_places_never_its_own() {
         let (cell, problem) = shared();
-        let v = &problem.instance.vehicles[0];
-        let own: Vec<usize> = (0..cell.targets.len()).filter(|&t| v.allows(t)).take(7).collect();
-        let route = crate::solve::instance::Route { clusters: own.iter().map(|&t| t as u32).collect(), nodes: own.iter().map(|&t| v.options[t][0]).collect() };
+        let route = tour_of(&problem, 0, 0..cell.targets.len(), 7);
         for (from, len) in [(0, 1), (2, 2), (6, 1), (3, 3)] {
             let to = block_destinations(&problem, &route, 0, from, len);
             let rest = route.clusters.len() - len;
