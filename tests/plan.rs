@@ -219,9 +219,9 @@ impl Graph for Lists {
     fn node_count(&self) -> usize {
         self.0.len()
     }
-    fn for_each_edge<F: FnMut(u32, f64)>(&self, u: u32, mut visit: F) {
+    fn for_each_edge<F: FnMut(u32, f64, bool)>(&self, u: u32, mut visit: F) {
         for &(v, c) in &self.0[u as usize] {
-            visit(v, c);
+            visit(v, c, false);
         }
     }
 }

@@ -66,12 +66,16 @@
 //! configuration is linked to its [`QueryLimits::connect_k`] nearest nodes (with the
 //! target's corridor on the links from the start and into the goal themselves), and
 //! every start-side configuration to every goal-side one (a retreat, a move across, an
-//! advance: the usual hop between two welds); these query links are checked only when
-//! a search wants them and never stored in the roadmap. A* runs on motion time with the
-//! admissible heuristic `time(q, goal)`. The edges of the path it returns are then
-//! checked, the ends first (they fail most); an invalid edge is marked and A* runs
-//! again (classic lazy PRM). With no path left the roadmap grows, half uniform and half
-//! around the query's configurations, up to [`QueryLimits::max_nodes`].
+//! advance: the usual hop between two welds); these query links are never stored in
+//! the roadmap. A* runs on motion time with the admissible heuristic `time(q, goal)`.
+//! A query link is checked when the search pops its far end through it (lazy weighted
+//! A*): most of them fail near the part, and each failure found only after the search
+//! would cost a whole new search (p4's aware search: 40 searches per query before, 1.1
+//! after, for twice the link checks and a third of the time). The roadmap edges of the
+//! path it returns are then checked, the ends first (they fail most); an invalid edge
+//! is marked and A* runs again (classic lazy PRM). With no path left the roadmap
+//! grows, half uniform and half around the query's configurations, up to
+//! [`QueryLimits::max_nodes`].
 //!
 //! # Simplification
 //!

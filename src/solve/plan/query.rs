@@ -1,6 +1,7 @@
 //! A query on a roadmap: endpoint checks, the straight segment, links of the start and
-//! the goal, lazy A* (check the path's edges, drop an invalid one, search again),
-//! growth when no path is left, then simplification.
+//! the goal (checked as the search reaches them), lazy A* (check the path's roadmap
+//! edges, drop an invalid one, search again), growth when no path is left, then
+//! simplification.
 
 use super::astar::AStar;
 use super::query_graph::{graph_ref, Link, QueryGraph, Ref, Side, END};
@@ -37,6 +38,8 @@ struct Query<'a> {
     /// The heuristic of every graph node, computed once per round (NaN: not yet): the
     /// lazy searches of a round ask the same nodes again.
     heuristic: Vec<f64>,
+    /// The links one search checked, (from, to, valid): written to the links after it.
+    learnt: Vec<(Ref, Ref, bool)>,
     stats: PlanStats,
 }
 
@@ -96,6 +99,25 @@ impl Roadmap {
     }
 }
 
+/// The configuration of reference `r` of a query with configurations `ends`.
+fn config_of<'m>(map: &'m Roadmap, ends: &'m [(Joints, Side, Option<usize>)], r: Ref) -> &'m Joints {
+    if r & END != 0 {
+        &ends[(r & !END) as usize].0
+    } else {
+        &map.nodes[r as usize]
+    }
+}
+
+/// Checks the segment of `link` (a query with configurations `ends`), counting the
+/// work in `stats`.
+fn check_link(world: &World, map: &Roadmap, ends: &[(Joints, Side, Option<usize>)], link: &Link, stats: &mut PlanStats) -> bool {
+    let r = world.segment_check(map.robot, config_of(map, ends, link.from), config_of(map, ends, link.to), link.exempt);
+    stats.checks += r.checks as u64;
+    stats.edges_checked += 1;
+    stats.edges_invalid += usize::from(!r.valid);
+    r.valid
+}
+
 impl PlanResult {
     fn timed(mut self, t0: Instant) -> PlanResult {
         self.stats.seconds = t0.elapsed().as_secs_f64();
@@ -141,6 +163,7 @@ impl<'a> Query<'a> {
             astar: AStar::new(),
             ids: Vec::new(),
             heuristic: Vec::new(),
+            learnt: Vec::new(),
             stats,
         };
         // Departure and approach chains, joined to their ends (checked valid already).
@@ -204,7 +227,9 @@ impl<'a> Query<'a> {
         self.in_links.sort_by_key(|l| (l.from, l.to));
     }
 
-    /// Lazy A* on the roadmap as it is.
+    /// Lazy A* on the roadmap as it is: the query's links are checked as the search
+    /// reaches them, the roadmap edges of a found path after it (the path's first
+    /// invalid edge marked, then the search starts again).
     fn round(&mut self, map: &Roadmap) -> Round {
         self.link(map);
         let (motion, goal) = (&map.motion, self.goal);
@@ -218,7 +243,8 @@ impl<'a> Query<'a> {
             self.stats.searches += 1;
             let graph = QueryGraph { map, ends: self.ends.len(), out_links: &self.out_links, in_links: &self.in_links };
             let (s, g) = (graph.id(END), graph.id(END | 1));
-            let (ends, cache) = (&self.ends, &mut self.heuristic);
+            let (ends, cache, learnt, stats, world) = (&self.ends, &mut self.heuristic, &mut self.learnt, &mut self.stats, self.world);
+            learnt.clear();
             let h = |v: u32| {
                 let slot = &mut cache[v as usize];
                 if slot.is_nan() {
@@ -227,8 +253,26 @@ impl<'a> Query<'a> {
                 }
                 *slot
             };
-            let found = self.astar.search(&graph, s, g, h, &mut self.ids);
+            let evaluate = |u: u32, v: u32| {
+                let (from, to) = (graph_ref(map, u), graph_ref(map, v));
+                if let Some(&(.., valid)) = learnt.iter().find(|l| (l.0, l.1) == (from, to)) {
+                    return valid;
+                }
+                let list = if from & END != 0 { graph.out_links } else { graph.in_links };
+                let Some(link) = list.iter().find(|l| (l.from, l.to) == (from, to)) else { return false };
+                let valid = check_link(world, map, ends, link, stats);
+                learnt.push((from, to, valid));
+                valid
+            };
+            let found = self.astar.search_lazy(&graph, s, g, h, evaluate, &mut self.ids);
             self.stats.expanded += self.astar.expanded();
+            for k in 0..self.learnt.len() {
+                let (from, to, valid) = self.learnt[k];
+                let list = if from & END != 0 { &mut self.out_links } else { &mut self.in_links };
+                if let Some(link) = list.iter_mut().find(|l| (l.from, l.to) == (from, to)) {
+                    link.state = if valid { EdgeState::Valid } else { EdgeState::Invalid };
+                }
+            }
             if found.is_none() {
                 return Round::NoPath;
             }
@@ -241,15 +285,11 @@ impl<'a> Query<'a> {
 
     /// The configuration of a reference.
     fn config<'m>(&'m self, map: &'m Roadmap, r: Ref) -> &'m Joints {
-        if r & END != 0 {
-            &self.ends[(r & !END) as usize].0
-        } else {
-            &map.nodes[r as usize]
-        }
+        config_of(map, &self.ends, r)
     }
 
     /// Checks the edges of the A* path in `ids`, the ends first (0, m − 1, 1, m − 2, …,
-    /// for `m` edges): the links at the start and the goal are the likeliest to fail.
+    /// for `m` edges): the edges near the start and the goal are the likeliest to fail.
     /// Stops at the first invalid edge (marked, so the next search avoids it) and
     /// returns false; true when every edge is valid.
     fn check_path(&mut self, map: &Roadmap) -> bool {
@@ -276,19 +316,17 @@ impl<'a> Query<'a> {
             self.stats.edges_invalid += usize::from(!ok);
             return ok;
         }
+        // A link on the path was checked when the search reached its far end through it.
         let list = if u & END != 0 { &self.out_links } else { &self.in_links };
         let Some(k) = list.iter().position(|l| l.from == u && l.to == v) else { return false };
         let link = list[k];
         if link.state != EdgeState::Unknown {
             return link.state == EdgeState::Valid;
         }
-        let r = self.world.segment_check(map.robot, self.config(map, u), self.config(map, v), link.exempt);
-        self.stats.checks += r.checks as u64;
-        self.stats.edges_checked += 1;
-        self.stats.edges_invalid += usize::from(!r.valid);
+        let valid = check_link(self.world, map, &self.ends, &link, &mut self.stats);
         let list = if u & END != 0 { &mut self.out_links } else { &mut self.in_links };
-        list[k].state = if r.valid { EdgeState::Valid } else { EdgeState::Invalid };
-        r.valid
+        list[k].state = if valid { EdgeState::Valid } else { EdgeState::Invalid };
+        valid
     }
 
     /// Simplifies the found path and builds the answer.

@@ -61,23 +61,27 @@ impl Graph for QueryGraph<'_> {
         self.map.nodes.len() + self.ends
     }
 
-    fn for_each_edge<F: FnMut(u32, f64)>(&self, u: u32, mut visit: F) {
+    /// A link not checked yet is lazy (the search checks it when it reaches its far
+    /// end through it); a roadmap edge never is: the query checks those on the path
+    /// it found (most are known once a roadmap has served a few queries, and checking
+    /// every edge the search reaches would check far more of a new roadmap's).
+    fn for_each_edge<F: FnMut(u32, f64, bool)>(&self, u: u32, mut visit: F) {
         let from = graph_ref(self.map, u);
         if from & END != 0 {
             for l in self.out_links.iter().filter(|l| l.from == from && l.state != EdgeState::Invalid) {
-                visit(self.id(l.to), l.cost);
+                visit(self.id(l.to), l.cost, l.state == EdgeState::Unknown);
             }
             return;
         }
         let Some(adj) = self.map.adjacency.get(u as usize) else { return };
         for &(v, e) in adj {
             if self.map.states.get(e as usize) != EdgeState::Invalid {
-                visit(v, self.map.edges[e as usize].cost);
+                visit(v, self.map.edges[e as usize].cost, false);
             }
         }
         let first = self.in_links.partition_point(|l| l.from < from);
         for l in self.in_links[first..].iter().take_while(|l| l.from == from).filter(|l| l.state != EdgeState::Invalid) {
-            visit(self.id(l.to), l.cost);
+            visit(self.id(l.to), l.cost, l.state == EdgeState::Unknown);
         }
     }
 }
