@@ -15,10 +15,10 @@ use crate::geom::Joints;
 use rayon::prelude::*;
 use std::sync::Mutex;
 
-/// The exact key of one swept query: the two robots and the bits of the four joint
-/// vectors, each robot's segment with its ends in a fixed order (the query does not
-/// depend on the direction of travel), robot pairs in a fixed order.
-type QueryKey = (usize, usize, [u64; 12], [u64; 12]);
+/// One robot's joint segment, keyed by the exact bits of its two ends in a fixed order
+/// (a swept query does not depend on the direction of travel); a standing point is
+/// the segment `q → q`.
+type SegmentKey = (usize, [u64; 12]);
 
 /// Answers of swept queries already decided, keyed by the exact joint vectors (no
 /// hashing of the answer's inputs: a hit is the same query). The interference-aware
@@ -26,7 +26,25 @@ type QueryKey = (usize, usize, [u64; 12], [u64; 12]);
 /// the new pairs are queried.
 #[derive(Debug, Default)]
 pub struct ConflictMemo {
-    answers: Mutex<FastMap<QueryKey, bool>>,
+    inner: Mutex<MemoInner>,
+}
+
+/// Every segment seen gets a number once; an answer is keyed by the two numbers (the
+/// lower first), so that a path pair's thousands of lookups hash two `u32`s each, under
+/// one lock per batch: the search's threads looked the pairs up one lock at a time
+/// before, and waited on each other for it.
+#[derive(Debug, Default)]
+struct MemoInner {
+    ids: FastMap<SegmentKey, u32>,
+    answers: FastMap<(u32, u32), bool>,
+}
+
+impl MemoInner {
+    /// The number of robot `robot`'s segment `s`, given one if it is new.
+    fn id(&mut self, robot: usize, s: (&Joints, &Joints)) -> u32 {
+        let next = self.ids.len() as u32;
+        *self.ids.entry((robot, segment_bits(s.0, s.1))).or_insert(next)
+    }
 }
 
 impl ConflictMemo {
@@ -37,7 +55,7 @@ impl ConflictMemo {
 
     /// Number of queries remembered.
     pub fn len(&self) -> usize {
-        self.answers.lock().map_or(0, |m| m.len())
+        self.lock().answers.len()
     }
 
     /// True when nothing is remembered.
@@ -45,14 +63,9 @@ impl ConflictMemo {
         self.len() == 0
     }
 
-    fn get(&self, k: &QueryKey) -> Option<bool> {
-        self.answers.lock().ok()?.get(k).copied()
-    }
-
-    fn insert(&self, k: QueryKey, v: bool) {
-        if let Ok(mut m) = self.answers.lock() {
-            m.insert(k, v);
-        }
+    fn lock(&self) -> std::sync::MutexGuard<'_, MemoInner> {
+        // A panic elsewhere cannot leave a wrong answer in it: entries are whole.
+        self.inner.lock().unwrap_or_else(|e| e.into_inner())
     }
 }
 
@@ -61,13 +74,9 @@ fn segment_bits(a: &Joints, b: &Joints) -> [u64; 12] {
     std::array::from_fn(|k| if k < 6 { x[k].to_bits() } else { y[k - 6].to_bits() })
 }
 
-fn query_key(ra: usize, a: (&Joints, &Joints), rb: usize, b: (&Joints, &Joints)) -> QueryKey {
-    let (ka, kb) = (segment_bits(a.0, a.1), segment_bits(b.0, b.1));
-    if ra <= rb {
-        (ra, rb, ka, kb)
-    } else {
-        (rb, ra, kb, ka)
-    }
+/// The key of the answer for segments numbered `x` and `y` (either order).
+fn pair_key(x: u32, y: u32) -> (u32, u32) {
+    (x.min(y), x.max(y))
 }
 
 /// One robot's path as the analysis sees it.
@@ -109,13 +118,41 @@ impl PathView<'_> {
 pub fn spans_conflict(world: &World, a: (usize, (&Joints, &Joints)), b: (usize, (&Joints, &Joints)), margin: f64, memo: Option<&ConflictMemo>) -> bool {
     let ((ra, (a0, a1)), (rb, (b0, b1))) = (a, b);
     let Some(memo) = memo else { return world.segments_conflict(ra, a0, a1, rb, b0, b1, margin).is_some() };
-    let k = query_key(ra, (a0, a1), rb, (b0, b1));
-    if let Some(v) = memo.get(&k) {
-        return v;
-    }
+    let k = {
+        let mut m = memo.lock();
+        let k = pair_key(m.id(ra, (a0, a1)), m.id(rb, (b0, b1)));
+        if let Some(&v) = m.answers.get(&k) {
+            return v;
+        }
+        k
+    };
     let v = world.segments_conflict(ra, a0, a1, rb, b0, b1, margin).is_some();
-    memo.insert(k, v);
+    memo.lock().answers.insert(k, v);
     v
+}
+
+/// Whether each of `pairs` (element of `a`, element of `b`) conflicts: answered from
+/// the memo where it holds the pair (`ids`: the memo and the segment numbers of `a`'s
+/// and `b`'s elements), the others queried in parallel and remembered.
+fn decide(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64, ids: Option<&(&ConflictMemo, Vec<u32>, Vec<u32>)>, pairs: &[(usize, usize)]) -> Vec<bool> {
+    let query = |&(x, y): &(usize, usize)| {
+        let ((a0, a1), (b0, b1)) = (a.span(x), b.span(y));
+        world.segments_conflict(a.robot, a0, a1, b.robot, b0, b1, margin).is_some()
+    };
+    let Some((memo, ida, idb)) = ids else { return pairs.par_iter().map(query).collect() };
+    let keys: Vec<(u32, u32)> = pairs.iter().map(|&(x, y)| pair_key(ida[x], idb[y])).collect();
+    let mut known: Vec<Option<bool>> = {
+        let m = memo.lock();
+        keys.iter().map(|k| m.answers.get(k).copied()).collect()
+    };
+    let missing: Vec<usize> = (0..pairs.len()).filter(|&i| known[i].is_none()).collect();
+    let found: Vec<bool> = missing.par_iter().map(|&i| query(&pairs[i])).collect();
+    let mut m = memo.lock();
+    for (&i, &v) in missing.iter().zip(&found) {
+        m.answers.insert(keys[i], v);
+        known[i] = Some(v);
+    }
+    known.into_iter().map(|v| v != Some(false)).collect()
 }
 
 /// Every conflicting pair `(element of a, element of b)` of two robots' paths, sorted,
@@ -128,10 +165,17 @@ pub fn conflicts(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64) -
 /// new ones (one memo per world and margin).
 pub fn conflicts_memo(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f64, memo: Option<&ConflictMemo>) -> Vec<(usize, usize)> {
     let (na, nb) = (a.elements(), b.elements());
-    let test = |x: usize, y: usize| spans_conflict(world, (a.robot, a.span(x)), (b.robot, b.span(y)), margin, memo);
+    let ids = memo.map(|memo| {
+        let mut m = memo.lock();
+        let ida: Vec<u32> = (0..na).map(|e| m.id(a.robot, a.span(e))).collect();
+        let idb: Vec<u32> = (0..nb).map(|e| m.id(b.robot, b.span(e))).collect();
+        drop(m);
+        (memo, ida, idb)
+    });
+    let decide = |pairs: &[(usize, usize)]| decide(world, a, b, margin, ids.as_ref(), pairs);
     // Segment × segment.
     let seg_pairs: Vec<(usize, usize)> = (0..na).filter(|x| x % 2 == 1).flat_map(|x| (0..nb).filter(|y| y % 2 == 1).map(move |y| (x, y))).collect();
-    let seg_hits: Vec<(usize, usize)> = seg_pairs.into_par_iter().filter(|&(x, y)| test(x, y)).collect();
+    let seg_hits: Vec<(usize, usize)> = seg_pairs.iter().zip(decide(&seg_pairs)).filter_map(|(&p, hit)| hit.then_some(p)).collect();
     let mut seg_conflict = vec![false; na * nb];
     for &(x, y) in &seg_hits {
         seg_conflict[x * nb + y] = true;
@@ -151,7 +195,7 @@ pub fn conflicts_memo(world: &World, a: PathView<'_>, b: PathView<'_>, margin: f
         any
     };
     let point_pairs: Vec<(usize, usize)> = (0..na).flat_map(|x| (0..nb).map(move |y| (x, y))).filter(|&(x, y)| (x % 2 == 0 || y % 2 == 0) && candidate(x, y)).collect();
-    let mut out: Vec<(usize, usize)> = point_pairs.into_par_iter().filter(|&(x, y)| test(x, y)).collect();
+    let mut out: Vec<(usize, usize)> = point_pairs.iter().zip(decide(&point_pairs)).filter_map(|(&p, hit)| hit.then_some(p)).collect();
     out.extend(seg_hits);
     out.sort_unstable();
     out
