@@ -38,8 +38,9 @@ struct Query<'a> {
     /// The heuristic of every graph node, computed once per round (NaN: not yet): the
     /// lazy searches of a round ask the same nodes again.
     heuristic: Vec<f64>,
-    /// The links one search checked, (from, to, valid): written to the links after it.
-    learnt: Vec<(Ref, Ref, bool)>,
+    /// The links one search checked, (from, to, index in its list, valid): written to
+    /// the links after it.
+    learnt: Vec<(Ref, Ref, usize, bool)>,
     stats: PlanStats,
 }
 
@@ -259,19 +260,16 @@ impl<'a> Query<'a> {
                     return valid;
                 }
                 let list = if from & END != 0 { graph.out_links } else { graph.in_links };
-                let Some(link) = list.iter().find(|l| (l.from, l.to) == (from, to)) else { return false };
-                let valid = check_link(world, map, ends, link, stats);
-                learnt.push((from, to, valid));
+                let Some(k) = list.iter().position(|l| (l.from, l.to) == (from, to)) else { return false };
+                let valid = check_link(world, map, ends, &list[k], stats);
+                learnt.push((from, to, k, valid));
                 valid
             };
             let found = self.astar.search_lazy(&graph, s, g, h, evaluate, &mut self.ids);
             self.stats.expanded += self.astar.expanded();
-            for k in 0..self.learnt.len() {
-                let (from, to, valid) = self.learnt[k];
+            for &(from, _, k, valid) in &self.learnt {
                 let list = if from & END != 0 { &mut self.out_links } else { &mut self.in_links };
-                if let Some(link) = list.iter_mut().find(|l| (l.from, l.to) == (from, to)) {
-                    link.state = if valid { EdgeState::Valid } else { EdgeState::Invalid };
-                }
+                list[k].state = if valid { EdgeState::Valid } else { EdgeState::Invalid };
             }
             if found.is_none() {
                 return Round::NoPath;
