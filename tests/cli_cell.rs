@@ -87,3 +87,32 @@ fn import_adds_csv_targets_and_keeps_the_old_file() {
     std::fs::write(&csv, "W201,1,2,abc,0,0,0\n").unwrap();
     assert_exit2(&takt(&["import", cell.to_str().unwrap(), csv.to_str().unwrap()]), &["line 1", "abc"]);
 }
+
+/// A weld that only a path through a neighbour standing at home reaches (p1's rear
+/// sill spot back where it was before the demo cells were mended, 250 mm from R1):
+/// `validate` still calls the cell valid (it can be solved) but warns, naming the
+/// target and what touches what, as text and in `--json`.
+#[test]
+fn a_weld_inside_a_neighbours_home_volume_is_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("assets/cells/p1.cell.json").unwrap();
+    let moved = text.replace("[-1400, -860, 850]", "[-1150, -860, 850]");
+    assert_ne!(moved, text, "p1's rear sill spot is where this test expects it");
+    let path = dir.path().join("blocked.cell.json");
+    std::fs::write(&path, moved).unwrap();
+    let o = takt(&["validate", path.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    for needle in ["warning: 1 target only reachable inside a neighbour's home volume", "W002", "R2 reaches it", "'R1 at home: link_1'", "no interlock"] {
+        assert!(err.contains(needle), "missing {needle:?} in: {err}");
+    }
+    let o = takt(&["validate", path.to_str().unwrap(), "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["valid"], true);
+    assert!(v["warnings"][0].as_str().unwrap().contains("W002"), "{v}");
+    // The demo cell itself has nothing to warn about.
+    let o = takt(&["validate", "assets/cells/p1.cell.json", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["warnings"], serde_json::json!([]), "{v}");
+}

@@ -330,10 +330,14 @@ FIXED = {"spin": None}  # a spot whose gun orientation is fixed (the jaw must st
 
 
 # Spot lists per problem, in id order (W001, …).
+# Sill spots on the robots' side stand at least 500 mm along x from the nearest robot
+# (R1 at x = -900, R2 at x = 900). Closer, that robot's wrist cannot fold so far, and
+# the other robot reaches the spot only across its base (within the margin of its
+# link_1 whatever it does): no interlock can make that safe, and `takt validate` warns.
 def p1_spots():
     return [
-        c_pillar_face(R, 0.3), sill_side(R, -1150), b_pillar_edge(R, False, 1250, **FIXED),
-        b_pillar_edge(R, True, 1250, **FIXED), a_pillar_face(R, 0.3), sill_side(R, 700), floor_seam(R, -500),
+        c_pillar_face(R, 0.3), sill_side(R, -1400), b_pillar_edge(R, False, 1250, **FIXED),
+        b_pillar_edge(R, True, 1250, **FIXED), a_pillar_face(R, 0.3), sill_side(R, 400), floor_seam(R, -500),
         sill_side(L, -700), b_pillar_edge(L, True, 1500), roof_rail_top(L, -300),
     ]
 
@@ -341,7 +345,7 @@ def p1_spots():
 def p2_spots():
     return [
         # right side, rear half of the cabin
-        c_pillar_face(R, 0.3), sill_side(R, -1150), b_pillar_edge(R, False, 1150, **FIXED), b_pillar_edge(R, False, 1600),
+        c_pillar_face(R, 0.3), sill_side(R, -1400), b_pillar_edge(R, False, 1150, **FIXED), b_pillar_edge(R, False, 1600),
         floor_seam(R, -550), roof_rail_top(R, -700),
         # right side, front half of the cabin
         b_pillar_edge(R, True, 1150, **FIXED), b_pillar_edge(R, True, 1600), sill_side(R, 300), a_pillar_face(R, 0.25),
@@ -356,7 +360,7 @@ def p2_spots():
 def p3_spots():
     return [
         # right side, rear half of the cabin
-        c_pillar_face(R, 0.2), c_pillar_face(R, 0.6), sill_side(R, -1200), sill_top(R, -600),
+        c_pillar_face(R, 0.2), c_pillar_face(R, 0.6), sill_side(R, -1400), sill_top(R, -600),
         b_pillar_edge(R, False, 1200, **FIXED), b_pillar_edge(R, False, 1500), b_pillar_edge(R, False, 1800),
         floor_seam(R, -700), roof_rail_top(R, -800),
         # right side, front half of the cabin

@@ -43,10 +43,15 @@ pub fn validate(path: &Path, json: bool) -> Result<(), CliError> {
         Ok(cell) => {
             let problems = cell_problems(&cell);
             if problems.is_empty() {
+                // Still solvable, but not robot–robot safe: said, not refused.
+                let warnings: Vec<String> = crate::solve::home_blocks::home_conflicts(&cell).into_iter().collect();
                 if json {
-                    out(&json!({ "valid": true, "problems": [] }).to_string());
+                    out(&json!({ "valid": true, "problems": [], "warnings": warnings }).to_string());
                 } else {
                     print_summary(&cell);
+                    for w in &warnings {
+                        eprintln!("warning: {w}; a robot at home holds no zone, so no interlock can make such a weld safe: move the target or the neighbour's home");
+                    }
                 }
                 return Ok(());
             }

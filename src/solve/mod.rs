@@ -11,6 +11,7 @@ pub mod configs;
 pub mod coord;
 pub mod entry;
 pub mod eval;
+pub mod home_blocks;
 pub mod instance;
 pub mod output;
 pub mod pipeline;
