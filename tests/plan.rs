@@ -212,6 +212,40 @@ fn a_roadmap_too_small_grows_until_it_has_a_path() {
     }
 }
 
+/// A roadmap that has reached `max_nodes` (growing for other queries, in the cache)
+/// still grows once per query with no path, around that query's ends only, and never
+/// past the hard cap.
+#[test]
+fn a_roadmap_at_its_limit_grows_around_a_query_s_ends_up_to_the_hard_cap() {
+    let cell = wall_cell();
+    let world = World::new(&cell).unwrap();
+    let at_limit = QueryLimits { max_nodes: 12, grow_by: 12, ..limits() };
+    assert_eq!((at_limit.local_growth(), at_limit.hard_cap()), (3, 15));
+    // A 12-node roadmap with no path between the ends (the first seed that gives one).
+    let mut map = (1..200)
+        .map(|seed| Roadmap::build(&cell, &world, 0, &RoadmapParams::with_nodes(12, seed)).unwrap())
+        .find(|m| m.query_fixed(&world, &start(), &goal(), [None, None], &at_limit).status == PlanStatus::NoPath)
+        .expect("some 12-node roadmap has no path");
+    // Farthest joint of each node from the nearer end, on average.
+    let spread = |map: &Roadmap, from: usize| -> f64 {
+        let d: Vec<f64> = map.nodes()[from..].iter().map(|q| (0..6).map(|j| (q[j] - start()[j]).abs().min((q[j] - goal()[j]).abs())).fold(0.0, f64::max)).collect();
+        d.iter().sum::<f64>() / d.len() as f64
+    };
+    let built = spread(&map, 0);
+    let r = map.query(&world, &start(), &goal(), [None, None], &at_limit);
+    assert_eq!(r.stats.nodes_added, 3, "once, by the local growth: {r:?}");
+    assert_eq!(map.node_count(), 15);
+    // The added nodes lie around the ends, far closer than the uniform samples.
+    assert!(spread(&map, 12) < 0.5 * built, "{} vs {built}", spread(&map, 12));
+    // At the hard cap nothing more is added.
+    let r = map.query(&world, &start(), &goal(), [None, None], &at_limit);
+    assert_eq!((r.stats.nodes_added, map.node_count()), (0, 15), "{r:?}");
+    // Below the limit, growth is as before: by `grow_by`, until a path appears.
+    let growing = QueryLimits { max_nodes: 5000, grow_by: 200, ..limits() };
+    let r = map.query(&world, &start(), &goal(), [None, None], &growing);
+    assert_eq!(r.status, PlanStatus::Exact, "{r:?}");
+}
+
 /// A tiny undirected graph as adjacency lists.
 struct Lists(Vec<Vec<(u32, f64)>>);
 

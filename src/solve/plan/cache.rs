@@ -35,6 +35,13 @@ const HEADER: usize = 8 + 4 + 8 + 8 + 4 + 4;
 /// Files larger than this are not read (no real roadmap comes close).
 const MAX_FILE: u64 = 1 << 31;
 
+/// How much the cache folder's roadmap files may take together, bytes: after a save the
+/// least recently used files beyond it are deleted. A roadmap grown to its 30,000-node
+/// limit takes about 4 MB, so this keeps some 120 of them — every robot of dozens of
+/// cells — where each edit of a base or an obstacle would otherwise leave a new file
+/// per robot for ever.
+pub const CACHE_BUDGET_BYTES: u64 = 512 << 20;
+
 /// The default cache folder: `$XDG_CACHE_HOME/takt` when `XDG_CACHE_HOME` is set to an
 /// absolute path, else `$HOME/.cache/takt`, else `takt-cache` in the system's temporary
 /// folder. Callers pass the folder to [`Roadmap::load_or_build`] (a `--cache DIR`
@@ -51,6 +58,47 @@ pub fn default_cache_dir() -> PathBuf {
         return p.join(".cache").join("takt");
     }
     std::env::temp_dir().join("takt-cache")
+}
+
+/// Marks a cache file as just used (its modification time is the use order [`prune`]
+/// goes by). Best effort: a read-only cache still serves.
+fn touch(path: &Path) {
+    if let Ok(f) = std::fs::File::options().append(true).open(path) {
+        let _ = f.set_modified(std::time::SystemTime::now());
+    }
+}
+
+/// Deletes the least recently used roadmap files (`prm-*.bin`) of cache folder `dir`
+/// until they take at most `budget` bytes together, never `keep` (the file just
+/// written) and nothing else in the folder. Best effort: a file that cannot be read or
+/// removed is passed over (another process may be using the folder too).
+pub fn prune(dir: &Path, keep: &Path, budget: u64) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let mut files: Vec<(std::time::SystemTime, u64, PathBuf)> = entries
+        .filter_map(|e| {
+            let e = e.ok()?;
+            let name = e.file_name();
+            let name = name.to_str()?;
+            if !(name.starts_with("prm-") && name.ends_with(".bin")) {
+                return None;
+            }
+            let meta = e.metadata().ok()?;
+            meta.is_file().then(|| (meta.modified().unwrap_or(std::time::UNIX_EPOCH), meta.len(), e.path()))
+        })
+        .collect();
+    let mut total: u64 = files.iter().map(|f| f.1).sum();
+    if total <= budget {
+        return;
+    }
+    files.sort();
+    for (_, len, path) in files {
+        if total <= budget {
+            break;
+        }
+        if path != keep && std::fs::remove_file(&path).is_ok() {
+            total -= len;
+        }
+    }
 }
 
 /// The cache file name for a key.
@@ -88,6 +136,7 @@ impl Roadmap {
         let path = dir.join(file_name(map.key));
         if let Some(bytes) = read_small(&path) {
             if map.decode(&bytes).is_some() {
+                touch(&path);
                 map.set_progress(progress);
                 map.report(RoadmapStage::Loaded);
                 return Ok((map, true));
@@ -112,6 +161,7 @@ impl Roadmap {
         std::fs::create_dir_all(dir).map_err(fail)?;
         crate::atomic::write_replacing(&path, &self.encode(), false).map_err(fail)?;
         self.dirty.store(false, Ordering::Relaxed);
+        prune(dir, &path, CACHE_BUDGET_BYTES);
         Ok(path)
     }
 
@@ -217,5 +267,45 @@ impl<'a> Reader<'a> {
     }
     fn u64(&mut self) -> Option<u64> {
         Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::{Duration, SystemTime};
+
+    /// A file of `len` bytes in `dir`, last used `age_s` seconds ago.
+    fn file(dir: &Path, name: &str, len: usize, age_s: u64) -> PathBuf {
+        let path = dir.join(name);
+        std::fs::write(&path, vec![0u8; len]).unwrap();
+        let f = std::fs::File::options().append(true).open(&path).unwrap();
+        f.set_modified(SystemTime::now() - Duration::from_secs(age_s)).unwrap();
+        path
+    }
+
+    #[test]
+    fn pruning_deletes_the_least_recently_used_roadmaps_beyond_the_budget_and_nothing_else() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let oldest = file(d, "prm-0000000000000001.bin", 400, 400);
+        let old = file(d, "prm-0000000000000002.bin", 400, 300);
+        let recent = file(d, "prm-0000000000000003.bin", 400, 200);
+        let kept = file(d, "prm-0000000000000004.bin", 400, 1000);
+        let other = file(d, "notes.txt", 5000, 5000);
+        // Within the budget: nothing goes.
+        prune(d, &kept, 1600);
+        assert!([&oldest, &old, &recent, &kept, &other].iter().all(|p| p.exists()));
+        // 1,600 bytes of roadmaps against a budget of 900: the two least recently used
+        // go, except the file just written, however old it looks.
+        prune(d, &kept, 900);
+        assert!(!oldest.exists() && !old.exists());
+        assert!(recent.exists() && kept.exists() && other.exists());
+        // A cache hit counts as a use.
+        let again = file(d, "prm-0000000000000005.bin", 400, 500);
+        touch(&again);
+        prune(d, &kept, 800);
+        assert!(!recent.exists(), "now the least recently used");
+        assert!(again.exists() && kept.exists());
     }
 }

@@ -64,8 +64,10 @@ pub struct QueryLimits {
     /// When to give up ([`PlanStatus::Timeout`](super::PlanStatus::Timeout)): a deadline,
     /// a cancel flag, or a number of A* runs (`max_iterations`).
     pub stop: Stop,
-    /// The roadmap may grow to this many nodes when it has no path (no growth when it
-    /// already has as many).
+    /// The roadmap may grow to this many nodes when it has no path. Past it, a query
+    /// with no path still adds [`QueryLimits::local_growth`] nodes around its own ends,
+    /// once, up to [`QueryLimits::hard_cap`]: a roadmap that reached the limit growing
+    /// for other queries must still be able to reach a new end in a narrow opening.
     pub max_nodes: usize,
     /// Nodes added per growth round (≥ 1).
     pub grow_by: usize,
@@ -89,6 +91,19 @@ impl Default for QueryLimits {
 }
 
 impl QueryLimits {
+    /// The most nodes a roadmap takes, growth around the ends past
+    /// [`QueryLimits::max_nodes`] included: a quarter more.
+    pub fn hard_cap(&self) -> usize {
+        self.max_nodes.saturating_add(self.max_nodes / 4)
+    }
+
+    /// Nodes one query with no path adds around its ends when the roadmap has
+    /// [`QueryLimits::max_nodes`] already: a quarter of [`QueryLimits::grow_by`] (at
+    /// least one).
+    pub fn local_growth(&self) -> usize {
+        (self.grow_by / 4).max(1)
+    }
+
     /// Checks the ranges documented on each field.
     pub fn check(&self) -> Result<(), PlanError> {
         if self.grow_by == 0 {

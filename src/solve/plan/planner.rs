@@ -102,7 +102,7 @@ impl<'w> Planner<'w> {
             let map = lock.read().unwrap_or_else(|e| e.into_inner());
             let r = map.query_fixed(self.world, a, b, exempt, limits);
             map.report_validating();
-            if r.status != PlanStatus::NoPath || map.node_count() >= limits.max_nodes {
+            if r.status != PlanStatus::NoPath || map.node_count() >= limits.hard_cap() {
                 return r;
             }
             r

@@ -47,7 +47,8 @@ struct Query<'a> {
 impl Roadmap {
     /// A collision-free path from `start` to `goal`, growing the roadmap (by
     /// `limits.grow_by` nodes per round, half of them around the start and the goal, up
-    /// to `limits.max_nodes`) while it has none. `exempt`: the targets at the start and
+    /// to `limits.max_nodes`; past that once by [`QueryLimits::local_growth`] nodes
+    /// around them, up to [`QueryLimits::hard_cap`]) while it has none. `exempt`: the targets at the start and
     /// at the goal (their approach corridors apply on the segments that leave the
     /// start and reach the goal); `None` for a home or another free configuration.
     /// `world` must be the collision world the roadmap was built with.
@@ -60,18 +61,25 @@ impl Roadmap {
             Ok(q) => q,
             Err(done) => return done.timed(t0),
         };
+        let mut grown_past_limit = false;
         loop {
             match q.round(self) {
                 Round::Found(path) => return q.finish(self, path).timed(t0),
                 Round::Timeout => return PlanResult::failed(PlanStatus::Timeout, q.stats).timed(t0),
                 Round::NoPath => {
-                    let room = limits.max_nodes.saturating_sub(self.nodes.len()).min(limits.grow_by);
+                    let mut room = limits.max_nodes.saturating_sub(self.nodes.len()).min(limits.grow_by);
+                    let past_limit = room == 0 && !grown_past_limit;
+                    if past_limit {
+                        room = limits.hard_cap().saturating_sub(self.nodes.len()).min(limits.local_growth());
+                        grown_past_limit = true;
+                    }
                     if room == 0 || limits.stop.reached(q.stats.searches as u64) {
                         let status = if room == 0 { PlanStatus::NoPath } else { PlanStatus::Timeout };
                         return PlanResult::failed(status, q.stats).timed(t0);
                     }
                     let centers = q.centers();
-                    let (added, checks) = self.grow_counted(world, room, &centers, limits.seed.wrapping_add(q.stats.searches as u64));
+                    let seed = limits.seed.wrapping_add(q.stats.searches as u64);
+                    let (added, checks) = if past_limit { self.grow_around(world, room, &centers, seed) } else { self.grow_counted(world, room, &centers, seed) };
                     q.stats.checks += checks;
                     q.stats.nodes_added += added;
                     if added == 0 {

@@ -181,9 +181,6 @@ impl Roadmap {
 
     /// [`Roadmap::grow`] with the configuration checks it took.
     pub(crate) fn grow_counted(&mut self, world: &World, count: usize, centers: &[Joints], seed: u64) -> (usize, u64) {
-        if count == 0 || self.robot >= world.robot_count() {
-            return (0, 0);
-        }
         let spec = SampleSpec {
             gaussian_share: self.params.gaussian_share,
             gaussian_sigma: self.params.gaussian_sigma,
@@ -191,10 +188,27 @@ impl Roadmap {
             center_share: if centers.is_empty() { 0.0 } else { CENTER_SHARE },
             center_sigma: CENTER_SIGMA,
         };
+        self.grow_with(world, count, &spec, seed)
+    }
+
+    /// Grows the roadmap by up to `count` valid nodes, every one drawn around `centers`
+    /// (none without centers); with the configuration checks it took.
+    pub(crate) fn grow_around(&mut self, world: &World, count: usize, centers: &[Joints], seed: u64) -> (usize, u64) {
+        if centers.is_empty() {
+            return (0, 0);
+        }
+        let spec = SampleSpec { gaussian_share: 0.0, gaussian_sigma: self.params.gaussian_sigma, centers, center_share: 1.0, center_sigma: CENTER_SIGMA };
+        self.grow_with(world, count, &spec, seed)
+    }
+
+    fn grow_with(&mut self, world: &World, count: usize, spec: &SampleSpec<'_>, seed: u64) -> (usize, u64) {
+        if count == 0 || self.robot >= world.robot_count() {
+            return (0, 0);
+        }
         let draw = Draw { want: count, seed: self.params.seed ^ seed.rotate_left(32), stream: self.rounds, max_tries: max_tries(count) };
         let base = self.nodes.len();
         self.report_nodes(RoadmapStage::Sampling, base, base + count);
-        let sampled = valid_samples(world, self.robot, &self.space, &spec, draw, &mut |n| self.report_nodes(RoadmapStage::Sampling, base + n, base + count));
+        let sampled = valid_samples(world, self.robot, &self.space, spec, draw, &mut |n| self.report_nodes(RoadmapStage::Sampling, base + n, base + count));
         self.rounds += 1;
         let added = self.insert(sampled.nodes);
         self.dirty.store(true, Ordering::Relaxed);
