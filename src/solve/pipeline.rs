@@ -292,9 +292,14 @@ fn penalise_dead_ends(problem: &mut Problem, edges: &HashMap<EdgeKey, EdgeState>
             e.1 += 1;
         } else if failed > 0 {
             e.0 += 1;
-            if problem.instance.cost.penalty(r, n) < UNPLANNABLE_COST {
-                problem.instance.cost.penalise(r, n, UNPLANNABLE_COST);
-            }
+        }
+        // Dead, or mostly failing: a configuration that can be left towards one
+        // neighbour but not reached from most others (an approach through a narrow
+        // opening) would otherwise cost a failed edge per round, the solver trying one
+        // new partner after another.
+        let mostly_failing = failed >= MOSTLY_FAILED && failed > ok;
+        if (ok == 0 && failed > 0 || mostly_failing) && problem.instance.cost.penalty(r, n) < UNPLANNABLE_COST {
+            problem.instance.cost.penalise(r, n, UNPLANNABLE_COST);
         }
     }
     // A target none of whose tried configurations could be reached, after several: the
@@ -316,6 +321,10 @@ fn penalise_dead_ends(problem: &mut Problem, edges: &HashMap<EdgeKey, EdgeState>
 /// Dead configurations of one target after which a robot's other configurations of it
 /// are given up as well.
 const DEAD_CONFIGURATIONS: usize = 2;
+
+/// Failed edges (more than its planned ones) after which a configuration is given up
+/// although some of its edges were planned.
+const MOSTLY_FAILED: usize = 2;
 
 /// Sets each robot's offset for edges not planned yet
 /// ([`super::problem::RobotCosts::set_unplanned_offset`]) to the median extra time of
@@ -434,6 +443,26 @@ mod tests {
         // Penalised once, not again.
         penalise_dead_ends(&mut problem, &edges);
         assert_eq!(problem.instance.cost.penalty(0, opts[0]), UNPLANNABLE_COST);
+    }
+
+    #[test]
+    fn a_configuration_whose_edges_mostly_fail_is_given_up_though_one_was_planned() {
+        let mut problem = shared();
+        let nodes: Vec<NodeId> = (0..problem.instance.n_clusters()).filter_map(|c| problem.instance.vehicles[1].options[c].first().copied()).collect();
+        let (n, others) = (nodes[0], &nodes[1..]);
+        let mut edges = HashMap::new();
+        // One planned edge and one failed: kept.
+        edges.insert(key(1, n, others[0]), EdgeState::Planned(Vec::new()));
+        edges.insert(key(1, n, others[1]), EdgeState::Failed);
+        penalise_dead_ends(&mut problem, &edges);
+        assert_eq!(problem.instance.cost.penalty(1, n), 0.0);
+        // A second failed edge: more failed than planned, given up.
+        edges.insert(key(1, n, others[2]), EdgeState::Failed);
+        penalise_dead_ends(&mut problem, &edges);
+        assert_eq!(problem.instance.cost.penalty(1, n), UNPLANNABLE_COST);
+        // Its partners keep their one planned or one failed edge each: not penalised
+        // for that alone (a failed edge alone makes others[1] and others[2] dead ends).
+        assert_eq!(problem.instance.cost.penalty(1, others[0]), 0.0);
     }
 
     #[test]

@@ -80,21 +80,29 @@ pub struct QueryLimits {
     pub vertex_reduction: bool,
     /// Seed of the shortcutting and of the growth samples.
     pub seed: u64,
+    /// Whether a query may grow the roadmap past `max_nodes` around its ends (see
+    /// there); the aware search's bounded queries may not.
+    pub grow_past_limit: bool,
 }
 
 impl Default for QueryLimits {
-    /// No deadline, growth to 30,000 nodes by 1,000, 20 links per end, 64 shortcut
+    /// No deadline, growth to 30,000 nodes by 1,000 (past it around the ends), 20 links per end, 64 shortcut
     /// tries, vertex reduction, seed 1.
     fn default() -> Self {
-        QueryLimits { stop: Stop::default(), max_nodes: 30_000, grow_by: 1000, connect_k: 20, shortcut_tries: 64, vertex_reduction: true, seed: 1 }
+        QueryLimits { stop: Stop::default(), max_nodes: 30_000, grow_by: 1000, connect_k: 20, shortcut_tries: 64, vertex_reduction: true, seed: 1, grow_past_limit: true }
     }
 }
 
 impl QueryLimits {
     /// The most nodes a roadmap takes, growth around the ends past
-    /// [`QueryLimits::max_nodes`] included: a quarter more.
+    /// [`QueryLimits::max_nodes`] included: a quarter more (none more without
+    /// [`QueryLimits::grow_past_limit`]).
     pub fn hard_cap(&self) -> usize {
-        self.max_nodes.saturating_add(self.max_nodes / 4)
+        if self.grow_past_limit {
+            self.max_nodes.saturating_add(self.max_nodes / 4)
+        } else {
+            self.max_nodes
+        }
     }
 
     /// Nodes one query with no path adds around its ends when the roadmap has

@@ -77,6 +77,11 @@ impl<'w> Planner<'w> {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
         };
+        // The aware search asks thousands of queries, many of which fail for good (a
+        // configuration its neighbours block); growing past the limit at each would fill
+        // the headroom and slow every later query, and a failed edge there only rejects
+        // a candidate.
+        limits.grow_past_limit = false;
         Bounded { planner: self, limits, per_query: None }
     }
 
