@@ -91,6 +91,17 @@ pub fn home_conflicts(cell: &Cell) -> Option<String> {
     if cell.robots.len() < 2 {
         return None;
     }
+    let alone = World::for_planning_alone(cell).ok()?;
+    let problem = Problem::build_checked(cell, Some(&alone)).ok()?;
+    home_conflicts_of(cell, &problem)
+}
+
+/// [`home_conflicts`] for a cell whose problem against its obstacles only (`alone`, as
+/// for [`blocked_targets`]) is built already.
+pub fn home_conflicts_of(cell: &Cell, alone: &Problem) -> Option<String> {
+    if cell.robots.len() < 2 {
+        return None;
+    }
     let planning = match World::for_planning(cell) {
         Ok(w) => w,
         Err(e) => return Some(e.to_string()),
@@ -98,9 +109,7 @@ pub fn home_conflicts(cell: &Cell) -> Option<String> {
     if let Err(e) = planning.check_homes() {
         return Some(e.to_string());
     }
-    let alone = World::for_planning_alone(cell).ok()?;
-    let problem = Problem::build_checked(cell, Some(&alone)).ok()?;
-    let blocked = blocked_targets(cell, &problem, &planning);
+    let blocked = blocked_targets(cell, alone, &planning);
     (!blocked.is_empty()).then(|| {
         let n = blocked.len();
         let list: Vec<String> = blocked.iter().map(ToString::to_string).collect();

@@ -394,7 +394,7 @@ pub fn prepare(cell: &crate::cell::Cell) -> Result<Prepared, String> {
             let problem = Problem::build_checked(cell, Some(&world)).map_err(|e| e.to_string())?;
             // A robot may stand at home for any time holding no zone (CONTRACT.md), so what
             // reaches into its home volume can never be made safe by an interlock.
-            let why = super::home_blocks::home_conflicts(cell).unwrap_or(why);
+            let why = super::home_blocks::home_conflicts_of(cell, &problem).unwrap_or(why);
             let note = (cell.robots.len() > 1)
                 .then(|| format!("paths are not planned around the neighbours at home ({why}); no interlock can make a path through a neighbour standing at home safe: move that home or the target"));
             Ok(Prepared { world, problem, note })
