@@ -87,7 +87,7 @@ impl World {
             p2.place(e2, q2);
             let t12 = pair_frame(e1, e2);
             move_placement(p2, &t12);
-            robot_pairs(self, (e1, p1), (e2, p2), m, &Inflation::NONE, &t12, hit);
+            robot_pairs(self, (e1, p1), (e2, p2), m, &Inflation::NONE, &t12, all_pairs(e1.shapes.bodies.len(), e2.shapes.bodies.len()), hit);
         });
         Some(())
     }
@@ -135,11 +135,35 @@ pub(crate) fn place_if_moved(p: &mut Placement, last: &mut Option<Joints>, e: &R
     *last = Some(*q);
 }
 
-/// True when robots 1 and 2, placed (robot 2 already in robot 1's base frame), keep
-/// `m` plus each pair's inflation apart.
-pub(crate) fn placed_clear(world: &World, e1: (&RobotEntry, &Placement), e2: (&RobotEntry, &Placement), m: f32, inflation: &Inflation<'_>, t12: &Frame) -> bool {
+/// The body pairs of two robots a query still has to examine: bit `a·n₂ + b` for body
+/// `a` of robot 1 and body `b` of robot 2 (`n₂` bodies). A pair proven clear for a pair
+/// of sub-segments is clear for every pair of sub-segments inside them (their
+/// configurations are among the proven ones), so the swept query's halves inherit what
+/// is left. Robots with more than 128 body pairs are examined whole every time.
+pub(crate) type PairMask = u128;
+
+/// Every body pair of robots with `n1` and `n2` bodies.
+pub(crate) fn all_pairs(n1: usize, n2: usize) -> PairMask {
+    match n1 * n2 {
+        n if n < 128 => (1u128 << n) - 1,
+        _ => PairMask::MAX,
+    }
+}
+
+/// The body pairs among `mask` that robots 1 and 2, placed (robot 2 already in robot
+/// 1's base frame), are not proven to keep `m` plus each pair's inflation apart; 0 when
+/// all are. Stops at the first pair not proven clear: it and the pairs after it stay in
+/// the result (a later, finer test examines them).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn unproven_pairs(world: &World, e1: (&RobotEntry, &Placement), e2: (&RobotEntry, &Placement), m: f32, inflation: &Inflation<'_>, t12: &Frame, mask: PairMask) -> PairMask {
+    robot_pairs(world, e1, e2, m, inflation, t12, mask, &mut |_, _| true)
+}
+
+/// True when robots 1 and 2, placed (robot 2 already in robot 1's base frame), keep `m`
+/// apart over the body pairs of `mask`; stops at the first pair too close.
+pub(crate) fn pairs_clear(world: &World, e1: (&RobotEntry, &Placement), e2: (&RobotEntry, &Placement), m: f32, t12: &Frame, mask: PairMask) -> bool {
     let mut found = false;
-    robot_pairs(world, e1, e2, m, inflation, t12, &mut |_, _| {
+    robot_pairs(world, e1, e2, m, &Inflation::NONE, t12, mask, &mut |_, _| {
         found = true;
         true
     });
@@ -160,37 +184,82 @@ fn move_placement(p: &mut Placement, t: &Frame) {
     }
 }
 
-fn robot_pairs(world: &World, (e1, p1): (&RobotEntry, &Placement), (e2, p2): (&RobotEntry, &Placement), m0: f32, inflation: &Inflation<'_>, t12: &Frame, hit: &mut dyn FnMut(usize, usize) -> bool) {
-    for (a, ba) in e1.shapes.bodies.iter().enumerate() {
-        for (b, bb) in e2.shapes.bodies.iter().enumerate() {
-            let mv = Vec3::splat(m0 + inflation.of(inflation.body, a, b));
-            if !aabb_overlap(p1.body_center[a], p1.body_half[a] + mv, p2.body_center[b], p2.body_half[b]) {
-                continue;
-            }
-            'pieces: for ka in ba.pieces.clone() {
-                for kb in bb.pieces.clone() {
-                    let m = m0 + inflation.of(inflation.piece, ka, kb);
-                    let mv = Vec3::splat(m);
-                    if !aabb_overlap(p1.obbs[ka].center, p1.halves[ka] + mv, p2.obbs[kb].center, p2.halves[kb]) {
-                        continue;
-                    }
-                    let (pa, pb) = (&e1.shapes.pieces[ka], &e2.shapes.pieces[kb]);
-                    let frame_b = t12.mul(&p2.frames[bb.link]);
-                    let sa = Side { obb: &p1.obbs[ka], vol: &pa.vol, frame: Some(&p1.frames[ba.link]), shape: pa.shape.as_ref() };
-                    let sb = Side { obb: &p2.obbs[kb], vol: &pb.vol, frame: Some(&frame_b), shape: pb.shape.as_ref() };
-                    let touching = match pair_phase(&sa, &sb, m, !world.options.parry_narrow_phase) {
-                        Phase::Clear => false,
-                        Phase::Hit => true,
-                        Phase::Exact => world.exact(&sa, &sb, m, || (p1.piece_pose(e1, ka), frame_b.mul(&pb.local).to_parry())),
-                    };
-                    if touching {
-                        if hit(a, b) {
-                            return;
-                        }
-                        break 'pieces;
+/// Examines the body pairs of `mask` (all of them when the robots have more than 128
+/// pairs) and calls `hit(body1, body2)` for each that is too close, until it returns
+/// `true`; returns the pairs of `mask` not proven clear (those found too close and those
+/// left unexamined).
+#[allow(clippy::too_many_arguments)]
+fn robot_pairs(
+    world: &World,
+    e1: (&RobotEntry, &Placement),
+    e2: (&RobotEntry, &Placement),
+    m0: f32,
+    inflation: &Inflation<'_>,
+    t12: &Frame,
+    mask: PairMask,
+    hit: &mut dyn FnMut(usize, usize) -> bool,
+) -> PairMask {
+    let (n1, n2) = (e1.0.shapes.bodies.len(), e2.0.shapes.bodies.len());
+    if n1 * n2 > 128 {
+        // Without a mask: all pairs (MAX) until every one has been proven clear (0).
+        let mut unproven = 0;
+        for a in 0..n1 {
+            for b in 0..n2 {
+                if !body_pair_clear(world, e1, e2, a, b, m0, inflation, t12) {
+                    unproven = PairMask::MAX;
+                    if hit(a, b) {
+                        return unproven;
                     }
                 }
             }
         }
+        return unproven;
     }
+    // Only the set bits, lowest first.
+    let (mut left, mut todo) = (mask, mask);
+    while todo != 0 {
+        let k = todo.trailing_zeros() as usize;
+        todo &= todo - 1;
+        let (a, b) = (k / n2, k % n2);
+        if body_pair_clear(world, e1, e2, a, b, m0, inflation, t12) {
+            left &= !(1u128 << k);
+        } else if hit(a, b) {
+            break;
+        }
+    }
+    left
+}
+
+/// True when body `a` of robot 1 and body `b` of robot 2 keep `m0` plus their
+/// inflation apart: their bounding boxes first, then piece by piece.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn body_pair_clear(world: &World, (e1, p1): (&RobotEntry, &Placement), (e2, p2): (&RobotEntry, &Placement), a: usize, b: usize, m0: f32, inflation: &Inflation<'_>, t12: &Frame) -> bool {
+    let mv = Vec3::splat(m0 + inflation.of(inflation.body, a, b));
+    if !aabb_overlap(p1.body_center[a], p1.body_half[a] + mv, p2.body_center[b], p2.body_half[b]) {
+        return true;
+    }
+    let (ba, bb) = (&e1.shapes.bodies[a], &e2.shapes.bodies[b]);
+    for ka in ba.pieces.clone() {
+        for kb in bb.pieces.clone() {
+            let m = m0 + inflation.of(inflation.piece, ka, kb);
+            let mv = Vec3::splat(m);
+            if !aabb_overlap(p1.obbs[ka].center, p1.halves[ka] + mv, p2.obbs[kb].center, p2.halves[kb]) {
+                continue;
+            }
+            let (pa, pb) = (&e1.shapes.pieces[ka], &e2.shapes.pieces[kb]);
+            let frame_b = t12.mul(&p2.frames[bb.link]);
+            let sa = Side { obb: &p1.obbs[ka], vol: &pa.vol, frame: Some(&p1.frames[ba.link]), shape: pa.shape.as_ref() };
+            let sb = Side { obb: &p2.obbs[kb], vol: &pb.vol, frame: Some(&frame_b), shape: pb.shape.as_ref() };
+            let touching = match pair_phase(&sa, &sb, m, !world.options.parry_narrow_phase) {
+                Phase::Clear => false,
+                Phase::Hit => true,
+                Phase::Exact => world.exact(&sa, &sb, m, || (p1.piece_pose(e1, ka), frame_b.mul(&pb.local).to_parry())),
+            };
+            if touching {
+                return false;
+            }
+        }
+    }
+    true
 }

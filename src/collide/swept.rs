@@ -25,12 +25,15 @@
 //! Broad phase: the first test is the two whole segments (`f = 1`), which the
 //! robot–robot query decides first from the bodies' bounding boxes grown by their
 //! inflated margins (the swept bounding boxes of the bodies); far-apart pairs end there.
-//! Of the two robots' placements only the one whose middle moved is recomputed.
+//! A body pair proven clear for two sub-segments is clear for every pair of halves of
+//! them (their configurations are among those proven), so each half examines only the
+//! body pairs its parent left unproven (a bit mask). Of the two robots' placements only
+//! the one whose middle moved is recomputed.
 //!
 //! Allocation-free: the subdivision stack is a fixed array on the call stack.
 
 use super::options::MAX_PIECES;
-use super::robot_robot::{pair_frame, place_if_moved, placed_clear, Inflation};
+use super::robot_robot::{all_pairs, pair_frame, pairs_clear, place_if_moved, unproven_pairs, Inflation, PairMask};
 use super::segment::reach_displacement;
 use super::world::with_scratch;
 use super::World;
@@ -106,38 +109,39 @@ impl World {
         with_scratch(|s| {
             let [p1, p2] = s;
             let (mut last1, mut last2): (Option<Joints>, Option<Joints>) = (None, None);
-            // (lo1, hi1, lo2, hi2) fractions.
-            let mut stack = [(0.0f64, 0.0f64, 0.0f64, 0.0f64); STACK];
-            stack[0] = (0.0, 1.0, 0.0, 1.0);
+            // (lo1, hi1, lo2, hi2) fractions and the body pairs not yet proven clear.
+            let mut stack = [(0.0f64, 0.0f64, 0.0f64, 0.0f64, 0 as PairMask); STACK];
+            stack[0] = (0.0, 1.0, 0.0, 1.0, all_pairs(nb1, nb2));
             let mut len = 1usize;
             let mut tests = 0usize;
             while len > 0 {
                 len -= 1;
-                let (lo1, hi1, lo2, hi2) = stack[len];
+                let (lo1, hi1, lo2, hi2, mask) = stack[len];
                 let (m1, m2) = (0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
                 let (e1f, e2f) = (d1 * (hi1 - lo1), d2 * (hi2 - lo2));
                 tests += 1;
                 place_if_moved(p1, &mut last1, e1, &lerp(a0, a1, m1), None);
                 place_if_moved(p2, &mut last2, e2, &lerp(b0, b1, m2), Some(&t12));
                 let inflation = Inflation { fraction: [(hi1 - lo1) as f32, (hi2 - lo2) as f32], body: [&db1[..nb1], &db2[..nb2]], piece: [&dp1[..np1], &dp2[..np2]] };
-                if placed_clear(self, (e1, p1), (e2, p2), m, &inflation, &t12) {
+                let left = unproven_pairs(self, (e1, p1), (e2, p2), m, &inflation, &t12, mask);
+                if left == 0 {
                     continue;
                 }
                 // A conflict at the resolution, or the two middles themselves too close:
                 // a conflict for certain, no need to halve down to the resolution (tested
                 // last: not needed where the query ends anyway).
                 let done = (e1f <= res && e2f <= res) || tests >= SWEPT_MAX_TESTS || len + 2 > STACK;
-                if done || !placed_clear(self, (e1, p1), (e2, p2), m, &Inflation::NONE, &t12) {
+                if done || !pairs_clear(self, (e1, p1), (e2, p2), m, &t12, left) {
                     return Some(SweptConflict { s1: m1, s2: m2 });
                 }
                 // Halve the one that moves more; the half nearer the other's middle first
                 // is not known, so the second half is examined first (pushed last).
                 if e1f >= e2f {
-                    stack[len] = (lo1, m1, lo2, hi2);
-                    stack[len + 1] = (m1, hi1, lo2, hi2);
+                    stack[len] = (lo1, m1, lo2, hi2, left);
+                    stack[len + 1] = (m1, hi1, lo2, hi2, left);
                 } else {
-                    stack[len] = (lo1, hi1, lo2, m2);
-                    stack[len + 1] = (lo1, hi1, m2, hi2);
+                    stack[len] = (lo1, hi1, lo2, m2, left);
+                    stack[len + 1] = (lo1, hi1, m2, hi2, left);
                 }
                 len += 2;
             }

@@ -54,6 +54,9 @@
 //! Every candidate is coordinated with the thorough choice of acquire points and
 //! priority ([`Effort::Thorough`], milliseconds once the swept queries are known): the
 //! quick one misjudges plans by seconds (a p4 plan: 31.8 s quick, 25.7 s thorough).
+//! The candidates of one move are planned one after another (planning decides edges for
+//! all of them) and judged a chunk at a time, one candidate per core: the judging only
+//! reads the problem, and its swept queries share the memo.
 //!
 //! New edges are planned by the pipeline's planner under the search's deadline.
 //! A candidate is kept only when its objective is lower and it leaves no conflict
@@ -529,18 +532,26 @@ fn reassign_step<P: EdgePlanner>(
     };
     let mut found: Option<(Solution, CoordReport, PipelineResult)> = None;
     // Each move as inserted and with the tours it touched polished for motion (the
-    // inserted targets otherwise cost their receivers seconds of detours).
-    for (to, polish) in destinations.into_iter().flat_map(|to| [(to, false), (to, true)]) {
-        if (trial.out_of_budget)(trial.evaluations) {
+    // inserted targets otherwise cost their receivers seconds of detours); planned one
+    // after another, judged a chunk at a time.
+    let mut tries = destinations.into_iter().flat_map(|to| [(to, false), (to, true)]).peekable();
+    while tries.peek().is_some() {
+        let mut chunk = Vec::new();
+        while chunk.len() < trial.chunk() && !(trial.out_of_budget)(trial.evaluations + chunk.len()) {
+            let Some((to, polish)) = tries.next() else { break };
+            let receives = |o: usize, r: usize, t: usize| o != r && to.is_none_or(|to| o == to) && (!territorial || from_base(o, t) < from_base(r, t));
+            if let Some(cand) = moved_plan(input, problem, &mut best.outcome, &moves, &receives, polish, trial) {
+                chunk.push(((), cand));
+            }
+        }
+        if chunk.is_empty() && (trial.out_of_budget)(trial.evaluations) {
             break;
         }
-        let receives = |o: usize, r: usize, t: usize| o != r && to.is_none_or(|to| o == to) && (!territorial || from_base(o, t) < from_base(r, t));
-        let Some(cand) = moved_plan(input, problem, &mut best.outcome, &moves, &receives, polish, trial) else { continue };
-        let (s, rep) = (trial.evaluate)(problem, &cand)?;
-        trial.evaluations += 1;
-        let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(s, rep, o)| score(s, rep, o));
-        if score(&s, &rep, &cand) < bar {
-            found = Some((s, rep, cand));
+        for ((), cand, s, rep) in trial.judge(problem, chunk)? {
+            let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(s, rep, o)| score(s, rep, o));
+            if score(&s, &rep, &cand) < bar {
+                found = Some((s, rep, cand));
+            }
         }
     }
     let Some((s, rep, cand)) = found else { return Ok(Reassigned::Tried(false)) };
@@ -619,7 +630,7 @@ fn coordinated<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &Problem, ou
 }
 
 /// A pipeline state's coordinated solution and report (see `coordinated`).
-type Evaluate<'a> = dyn Fn(&Problem, &PipelineResult) -> Result<(Solution, CoordReport), String> + 'a;
+type Evaluate<'a> = dyn Fn(&Problem, &PipelineResult) -> Result<(Solution, CoordReport), String> + Sync + 'a;
 
 /// How the candidates of one search are judged: the evaluation (coordinated solution of
 /// a pipeline state), the budget, whether edges are decided in order, the count so far.
@@ -637,6 +648,20 @@ impl Trial<'_> {
     fn kept_now(&mut self) {
         self.last_kept = Some((self.evaluations, self.started.elapsed().as_secs_f64()));
     }
+
+    /// How many candidates are judged at once: one per core.
+    fn chunk(&self) -> usize {
+        rayon::current_num_threads().max(1)
+    }
+
+    /// Every candidate's coordinated solution and report, judged in parallel (the
+    /// evaluation reads the problem only; its swept queries share the memo), in order.
+    #[allow(clippy::type_complexity)]
+    fn judge<T: Sync>(&mut self, problem: &Problem, cands: Vec<(T, PipelineResult)>) -> Result<Vec<(T, PipelineResult, Solution, CoordReport)>, String> {
+        let judged: Vec<Result<(Solution, CoordReport), String>> = cands.par_iter().map(|(_, c)| (self.evaluate)(problem, c)).collect();
+        self.evaluations += cands.len();
+        cands.into_iter().zip(judged).map(|((t, c), j)| j.map(|(s, r)| (t, c, s, r))).collect()
+    }
 }
 
 /// Replaces `best` by the best of `plans` (labelled; the label goes to `kept`) when it
@@ -653,17 +678,26 @@ fn keep_best_of<P: EdgePlanner>(
 ) -> Result<(bool, bool), String> {
     let mut found: Option<(String, Aware)> = None;
     let mut exhausted = false;
-    for (label, plan) in plans {
-        if (trial.out_of_budget)(trial.evaluations) {
-            exhausted = true;
-            break;
+    let mut plans = plans.into_iter().peekable();
+    while plans.peek().is_some() && !exhausted {
+        // A chunk of candidates planned one after another (planning decides edges for
+        // all), then judged at once, one per core.
+        let mut chunk = Vec::new();
+        while chunk.len() < trial.chunk() {
+            if (trial.out_of_budget)(trial.evaluations + chunk.len()) {
+                exhausted = true;
+                break;
+            }
+            let Some((label, plan)) = plans.next() else { break };
+            if let Some(cand) = with_plan(problem, input, &mut best.outcome, plan, trial.ordered) {
+                chunk.push((label, cand));
+            }
         }
-        let Some(cand) = with_plan(problem, input, &mut best.outcome, plan, trial.ordered) else { continue };
-        let (s, rep) = (trial.evaluate)(problem, &cand)?;
-        trial.evaluations += 1;
-        let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(_, a)| score(&a.solution, &a.report, &a.outcome));
-        if score(&s, &rep, &cand) < bar {
-            found = Some((label, Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() }));
+        for (label, cand, s, rep) in trial.judge(problem, chunk)? {
+            let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(_, a)| score(&a.solution, &a.report, &a.outcome));
+            if score(&s, &rep, &cand) < bar {
+                found = Some((label, Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() }));
+            }
         }
     }
     let better = found.is_some();
