@@ -530,7 +530,7 @@ fn reassign_step<P: EdgePlanner>(
         let (r, t) = moves[0];
         problem.instance.vehicles.iter().enumerate().filter(|&(o, v)| o != r && v.allows(t)).map(|(o, _)| Some(o)).collect()
     };
-    let mut found: Option<(Solution, CoordReport, PipelineResult)> = None;
+    let mut found: Option<((), Aware)> = None;
     // Each move as inserted and with the tours it touched polished for motion (the
     // inserted targets otherwise cost their receivers seconds of detours); planned one
     // after another, judged a chunk at a time.
@@ -547,21 +547,16 @@ fn reassign_step<P: EdgePlanner>(
         if chunk.is_empty() && (trial.out_of_budget)(trial.evaluations) {
             break;
         }
-        for ((), cand, s, rep) in trial.judge(problem, chunk)? {
-            let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(s, rep, o)| score(s, rep, o));
-            if score(&s, &rep, &cand) < bar {
-                found = Some((s, rep, cand));
-            }
-        }
+        trial.judge_into(problem, chunk, best, &mut found)?;
     }
-    let Some((s, rep, cand)) = found else { return Ok(Reassigned::Tried(false)) };
+    let Some(((), a)) = found else { return Ok(Reassigned::Tried(false)) };
     for &(r, t) in &moves {
-        match owner(&cand.result.plan, t) {
+        match owner(&a.outcome.result.plan, t) {
             Some(to) if to != r => kept.push(format!("{}: {} → {}", input.cell.targets[t].id, input.cell.robots[r].name, input.cell.robots[to].name)),
             _ => {}
         }
     }
-    *best = Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() };
+    *best = a;
     trial.kept_now();
     Ok(Reassigned::Tried(true))
 }
@@ -654,13 +649,20 @@ impl Trial<'_> {
         rayon::current_num_threads().max(1)
     }
 
-    /// Every candidate's coordinated solution and report, judged in parallel (the
-    /// evaluation reads the problem only; its swept queries share the memo), in order.
-    #[allow(clippy::type_complexity)]
-    fn judge<T: Sync>(&mut self, problem: &Problem, cands: Vec<(T, PipelineResult)>) -> Result<Vec<(T, PipelineResult, Solution, CoordReport)>, String> {
+    /// Judges the candidates (labelled) in parallel — the evaluation reads the problem
+    /// only; its swept queries share the memo — and puts into `found` each that beats
+    /// both `best` and what `found` holds by then ([`score`]; the earlier at a tie).
+    fn judge_into<T: Sync>(&mut self, problem: &Problem, cands: Vec<(T, PipelineResult)>, best: &Aware, found: &mut Option<(T, Aware)>) -> Result<(), String> {
         let judged: Vec<Result<(Solution, CoordReport), String>> = cands.par_iter().map(|(_, c)| (self.evaluate)(problem, c)).collect();
         self.evaluations += cands.len();
-        cands.into_iter().zip(judged).map(|((t, c), j)| j.map(|(s, r)| (t, c, s, r))).collect()
+        for ((label, outcome), j) in cands.into_iter().zip(judged) {
+            let (solution, report) = j?;
+            let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(_, a)| score(&a.solution, &a.report, &a.outcome));
+            if score(&solution, &report, &outcome) < bar {
+                *found = Some((label, Aware { solution, report, outcome, search: SearchReport::default() }));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -693,12 +695,7 @@ fn keep_best_of<P: EdgePlanner>(
                 chunk.push((label, cand));
             }
         }
-        for (label, cand, s, rep) in trial.judge(problem, chunk)? {
-            let bar = found.as_ref().map_or_else(|| score(&best.solution, &best.report, &best.outcome), |(_, a)| score(&a.solution, &a.report, &a.outcome));
-            if score(&s, &rep, &cand) < bar {
-                found = Some((label, Aware { solution: s, report: rep, outcome: cand, search: SearchReport::default() }));
-            }
-        }
+        trial.judge_into(problem, chunk, best, &mut found)?;
     }
     let better = found.is_some();
     if let Some((label, a)) = found {
