@@ -532,3 +532,36 @@ fn a_bounded_planner_gives_up_a_query_past_its_per_query_limit() {
     let patient = planner.bounded(None).each_within(f64::NAN);
     assert_eq!(patient.plan(0, &start(), &goal(), [None, None]).status, PlanStatus::Exact);
 }
+
+/// p4's W034 lies 830 mm in front of R5's base: R5 reaches it only folded back, and
+/// cannot back the gun off along the approach axis (no IK 50 mm back). The departure
+/// then leaves along a slightly tilted axis, and the weld is plannable from home.
+#[test]
+fn a_weld_the_arm_cannot_back_off_along_its_axis_is_left_along_a_tilted_one() {
+    let cell = Cell::load(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/cells/p4.cell.json")).unwrap();
+    let world = World::for_planning(&cell).unwrap();
+    let (robot, target) = (cell.robot_index("R5").unwrap(), cell.target_index("W034").unwrap());
+    let (model, tool) = (cell.robots[robot].model.clone(), cell.robots[robot].tool);
+    // R5's configuration at W034 in a `takt check`-valid p4 solution.
+    let q = joints_from_deg([0.0, -56.240_532_557, -58.132_667_057, 0.0, 1.892_134_500, 225.0]);
+    assert!(world.config_valid(robot, &q, Some(target)), "the weld itself is clear with its corridor");
+    let tcp = model.fk_tcp(&q, &tool);
+    let mut sols = Vec::new();
+    model.ik_tcp(&tcp.backed_off(0.05), &tool, &mut sols);
+    assert!(sols.is_empty(), "50 mm back along the axis is out of reach");
+
+    let map = Roadmap::build(&cell, &world, robot, &RoadmapParams::with_nodes(300, 3)).unwrap();
+    let chain = map.departure(&world, &q, target);
+    assert!(!chain.is_empty(), "a tilted departure");
+    let mut prev = q;
+    for (k, c) in chain.iter().enumerate() {
+        assert!(world.config_valid(robot, c, None), "step {k} clear without the corridor");
+        assert!(world.segment_valid(robot, &prev, c, [(k == 0).then_some(target), None]), "step {k}");
+        prev = *c;
+    }
+    // The first step backs off ≥ 60 mm at most 10° off the approach axis.
+    let off = model.fk_tcp(&chain[0], &tool).translation - tcp.translation;
+    let back = -off.dot(tcp.z_axis());
+    assert!(back >= 0.059, "{back}");
+    assert!(off.cross(tcp.z_axis()).length() <= back * 10f64.to_radians().sin() + 1e-6);
+}

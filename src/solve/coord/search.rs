@@ -8,7 +8,9 @@
 //!   of the zones it waits for), the targets of either robot whose visits conflict
 //!   with the other's path and that lie nearer the other's base (on the wrong side of
 //!   the pair) together, each inserted where it adds the least motion into a robot
-//!   with a nearer base; else the most intrusive target alone, into each other robot
+//!   with a nearer base (also only the one, two or four most intrusive of them: the
+//!   whole batch may leave the receiver slower than the waits were); else the most
+//!   intrusive target alone, into each other robot
 //!   that may do it in turn (the cheapest insertion overall tends to land on a light
 //!   robot far away). Each move is judged as inserted and with the tours that gave and
 //!   received targets polished for motion (2-opt, or-opt, the exact configuration
@@ -100,6 +102,13 @@ const MIN_MOVE_SECONDS: f64 = 0.5;
 /// neighbour's path elements in conflict) of a target moved in a batch.
 const BATCH_MAX: usize = 12;
 const BATCH_MIN_SCORE: f64 = 0.1;
+
+/// Leading parts of a batch (most intrusive first) that are also offered, by size: a
+/// whole batch moved may end the waits and leave the receiving robot the slowest by
+/// more than they were (p4: five targets from R6 to R5 once W034 became plannable for
+/// R5, whose cycle then grew by seconds), while its most intrusive target alone ends
+/// most of them.
+const BATCH_PARTS: [usize; 3] = [1, 2, 4];
 
 /// Most intrusive targets per round whose other configurations are tried, the
 /// configurations (least added motion, one per arm posture) whose probes are tested
@@ -524,23 +533,25 @@ fn reassign_step<P: EdgePlanner>(
     // cheapest insertion overall often lands on a light robot far away whose long legs
     // reach into everybody's motion.
     let from_base = |r: usize, t: usize| base_distance(input.cell, r, t);
-    let destinations: Vec<Option<usize>> = if territorial {
-        vec![None]
+    // (targets moved, the robot they all go to): a batch whole and its leading parts
+    // to the robots with nearer bases, a single target to each robot in turn.
+    let options: Vec<(usize, Option<usize>)> = if territorial {
+        batch_parts(moves.len()).into_iter().map(|n| (n, None)).collect()
     } else {
         let (r, t) = moves[0];
-        problem.instance.vehicles.iter().enumerate().filter(|&(o, v)| o != r && v.allows(t)).map(|(o, _)| Some(o)).collect()
+        problem.instance.vehicles.iter().enumerate().filter(|&(o, v)| o != r && v.allows(t)).map(|(o, _)| (1, Some(o))).collect()
     };
     let mut found: Option<((), Aware)> = None;
     // Each move as inserted and with the tours it touched polished for motion (the
     // inserted targets otherwise cost their receivers seconds of detours); planned one
     // after another, judged a chunk at a time.
-    let mut tries = destinations.into_iter().flat_map(|to| [(to, false), (to, true)]).peekable();
+    let mut tries = options.into_iter().flat_map(|(n, to)| [(n, to, false), (n, to, true)]).peekable();
     while tries.peek().is_some() {
         let mut chunk = Vec::new();
         while chunk.len() < trial.chunk() && !(trial.out_of_budget)(trial.evaluations + chunk.len()) {
-            let Some((to, polish)) = tries.next() else { break };
+            let Some((n, to, polish)) = tries.next() else { break };
             let receives = |o: usize, r: usize, t: usize| o != r && to.is_none_or(|to| o == to) && (!territorial || from_base(o, t) < from_base(r, t));
-            if let Some(cand) = moved_plan(input, problem, &mut best.outcome, &moves, &receives, polish, trial) {
+            if let Some(cand) = moved_plan(input, problem, &mut best.outcome, &moves[..n], &receives, polish, trial) {
                 chunk.push(((), cand));
             }
         }
@@ -559,6 +570,12 @@ fn reassign_step<P: EdgePlanner>(
     *best = a;
     trial.kept_now();
     Ok(Reassigned::Tried(true))
+}
+
+/// The sizes of the leading parts of a batch of `len` targets offered, ending with the
+/// whole batch ([`BATCH_PARTS`]).
+fn batch_parts(len: usize) -> Vec<usize> {
+    BATCH_PARTS.iter().copied().filter(|&n| n < len).chain([len]).collect()
 }
 
 /// `base`'s plan with the targets `moves` (`(robot, target)`) each inserted where it
@@ -1230,6 +1247,14 @@ mod tests {
         let best = Aware { solution, report, outcome: empty_outcome(&problem), search: SearchReport::default() };
         assert_eq!(foreign_intruders(&cell, &problem, &best, [0, 1]), vec![(0, near_r2)], "only the visit on R2's side");
         assert_eq!(foreign_intruders(&cell, &problem, &best, [1, 0]), vec![(0, near_r2)], "either order of the pair");
+    }
+
+    #[test]
+    fn a_batch_is_offered_whole_and_by_its_most_intrusive_targets() {
+        assert_eq!(batch_parts(1), [1]);
+        assert_eq!(batch_parts(3), [1, 2, 3]);
+        assert_eq!(batch_parts(4), [1, 2, 4]);
+        assert_eq!(batch_parts(7), [1, 2, 4, 7]);
     }
 
     #[test]

@@ -58,7 +58,9 @@
 //! answer. Otherwise, an end at a target gets a chain along its approach axis
 //! ([`Roadmap::departure`]): the gun backed off along the axis in steps
 //! ([`DEPART_DISTANCES`]), the departure from a start at a target and, read backwards,
-//! the approach to a goal at a target. The tip may be inside the part only within the
+//! the approach to a goal at a target; where the arm cannot back off along the axis
+//! (a weld at the edge of its reach), along an axis tilted by a few degrees
+//! ([`DEPART_TILTS`]). The tip may be inside the part only within the
 //! corridor about the axis, so a weld is left and reached along it; a random node
 //! seldom sees the weld, the chain's outer end usually does. Only the chain's link at
 //! the weld has the target at an end, so only that one gets the corridor (exactly as
@@ -108,7 +110,7 @@ mod space;
 pub use crate::solve::stop::{RoadmapProgress, RoadmapStage};
 pub use bench::{bench_prm, PrmBenchReport};
 pub use cache::{default_cache_dir, CACHE_FORMAT_VERSION};
-pub use depart::DEPART_DISTANCES;
+pub use depart::{DEPART_AZIMUTHS, DEPART_DISTANCES, DEPART_TILTS};
 pub use edge::{Edge, EdgeState};
 pub use error::PlanError;
 pub use key::{roadmap_key, Fnv1a};
