@@ -24,6 +24,11 @@
 //!   motion, as inserted and with both tours polished): the loads stay about the same
 //!   — a target moved alone adds all its motion to the receiver — while who works in
 //!   the shared space changes;
+//! - **relieve the slowest robot** (busy time with its waits): one of the three
+//!   targets whose removal saves it the most motion goes where it adds the least
+//!   motion into another robot (as inserted and with both tours polished), each
+//!   (robot, target) once per search: once the waits are gone the cycle is the
+//!   longest tour, and moving intruders onto their nearer robot lengthens it;
 //! - **phase robots apart**: the robots split into an early and a late side (the split
 //!   with the fewest conflicts within one side, and its mirror image), every robot's
 //!   targets whose visits reach into a robot of the other side visited first (early)
@@ -122,6 +127,10 @@ const CONFIG_TRIES: usize = 3;
 const EXCHANGE_TARGETS: usize = 3;
 const EXCHANGE_PARTNERS: usize = 2;
 
+/// Most targets of the slowest robot offered to other robots per round (those whose
+/// removal saves it the most motion).
+const RELIEVE_TARGETS: usize = 3;
+
 /// Most other starts of one robot's tour tried per round (those adding the least motion).
 const TOUR_STARTS: usize = 4;
 
@@ -212,6 +221,7 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
     // Whether every move but the reassignment was judged against the present best.
     let mut judged = false;
     let mut tried_exchanges: std::collections::HashSet<[(usize, usize); 2]> = std::collections::HashSet::new();
+    let mut tried_relief: std::collections::HashSet<(usize, usize)> = std::collections::HashSet::new();
     // The start phased first: the reassignments below are then judged on its timing.
     let plans = phased_tours(input.cell, problem, &best);
     keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
@@ -241,6 +251,14 @@ pub fn aware_search<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Pr
         // the loads stay about the same (a target moved alone adds all its motion to
         // the receiver), who works in the shared space changes.
         let plans = exchanges(input, problem, &mut best, &mut tried_exchanges, &trial);
+        let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
+        improved |= better;
+        if exhausted {
+            break 'search;
+        }
+        // The slowest robot relieved of a target: once the waits are gone the cycle is
+        // the longest tour, which moving intruders onto their nearer robot lengthens.
+        let plans = relieving(input, problem, &mut best, &mut tried_relief, &trial);
         let (better, exhausted) = keep_best_of(problem, input, &mut best, &mut search.kept, plans, &mut trial)?;
         improved |= better;
         if exhausted {
@@ -391,6 +409,48 @@ fn exchanges<P: EdgePlanner>(
         }
     }
     plans
+}
+
+/// Candidate plans taking one target from the robot with the longest busy time (waits
+/// included): the [`RELIEVE_TARGETS`] whose removal saves it the most motion (edge costs
+/// as the solver sees them) and that another robot may do, each inserted where it adds
+/// the least motion into another robot, as inserted and with both tours polished
+/// ([`moved_plan`], new edges planned into `best`'s). Each (robot, target) is offered
+/// once per search.
+fn relieving<P: EdgePlanner>(input: &SearchInput<'_, P>, problem: &mut Problem, best: &mut Aware, tried: &mut std::collections::HashSet<(usize, usize)>, trial: &Trial<'_>) -> Vec<(String, Plan)> {
+    let robots = &best.solution.robots;
+    let Some(r) = (0..robots.len()).max_by(|&a, &b| robots[a].busy_time.total_cmp(&robots[b].busy_time).then(b.cmp(&a))) else { return Vec::new() };
+    let targets = removal_savings(problem, &best.outcome.result.plan, r).into_iter().map(|(_, t)| t).filter(|&t| tried.insert((r, t))).take(RELIEVE_TARGETS).collect::<Vec<_>>();
+    let receives = |o: usize, from: usize, _: usize| o != from;
+    let mut plans = Vec::new();
+    for t in targets {
+        for polish in [false, true] {
+            if (trial.out_of_budget)(trial.evaluations) {
+                return plans;
+            }
+            if let Some(cand) = moved_plan(input, problem, &mut best.outcome, &[(r, t)], &receives, polish, trial) {
+                let to = owner(&cand.result.plan, t).map_or("?", |o| input.cell.robots[o].name.as_str());
+                plans.push((format!("{}: {} → {to} (relieving the slowest)", input.cell.targets[t].id, input.cell.robots[r].name), cand.result.plan));
+            }
+        }
+    }
+    plans
+}
+
+/// The targets of robot `r`'s tour that another robot may do, with the motion time
+/// their removal saves `r` (edge costs as the solver sees them), most first.
+fn removal_savings(problem: &Problem, plan: &Plan, r: usize) -> Vec<(f64, usize)> {
+    let inst = &problem.instance;
+    let route = &plan.routes[r];
+    let depot = inst.vehicles[r].depot.unwrap_or(0);
+    let n = route.nodes.len();
+    let node = |k: usize| if k == 0 || k > n { depot } else { route.nodes[k - 1] };
+    let mut out: Vec<(f64, usize)> = (1..=n)
+        .map(|k| (inst.cost.cost(r, node(k - 1), node(k)) + inst.cost.cost(r, node(k), node(k + 1)) - inst.cost.cost(r, node(k - 1), node(k + 1)), route.clusters[k - 1] as usize))
+        .filter(|&(_, t)| inst.vehicles.iter().enumerate().any(|(o, v)| o != r && v.allows(t)))
+        .collect();
+    out.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    out
 }
 
 /// Most robot pairs (longest planned waits first) whose two tours are phased apart on
@@ -1142,6 +1202,16 @@ mod tests {
         (cell, problem)
     }
 
+    /// shared2 with every weld open to both robots.
+    fn shared_open() -> (Cell, Problem) {
+        let (mut cell, _) = shared();
+        for t in &mut cell.targets {
+            t.robots = None;
+        }
+        let problem = Problem::build(&cell).expect("every target is reachable");
+        (cell, problem)
+    }
+
     /// A pipeline state with empty tours for both robots, nothing failed.
     fn empty_outcome(problem: &Problem) -> PipelineResult {
         let plan = Plan { routes: vec![Route::default(), Route::default()] };
@@ -1228,11 +1298,7 @@ mod tests {
     #[test]
     fn the_targets_on_the_wrong_side_of_a_pair_are_the_ones_moved_together() {
         // shared2 with every weld open to both robots (the seam is midway between them).
-        let (mut cell, _) = shared();
-        for t in &mut cell.targets {
-            t.robots = None;
-        }
-        let problem = Problem::build(&cell).expect("every target is reachable");
+        let (cell, problem) = shared_open();
         let from_base = |r: usize, t: usize| base_distance(&cell, r, t);
         let both: Vec<usize> = (0..cell.targets.len()).filter(|&t| problem.instance.vehicles.iter().all(|v| v.allows(t))).collect();
         let near_r2 = *both.iter().find(|&&t| from_base(1, t) < from_base(0, t)).expect("a target nearer R2 both reach");
@@ -1325,6 +1391,25 @@ mod tests {
         let depot = inst.vehicles[r].depot.unwrap_or(0);
         let stops: Vec<NodeId> = std::iter::once(depot).chain(route.nodes.iter().copied()).chain(std::iter::once(depot)).collect();
         stops.windows(2).map(|w| inst.cost.cost(r, w[0], w[1])).sum()
+    }
+
+    #[test]
+    fn the_slowest_robot_is_relieved_first_of_the_targets_that_cost_it_most() {
+        // shared2 with every weld open to both robots, R1 doing six of them.
+        let (cell, problem) = shared_open();
+        let route = tour_of(&problem, 0, 0..cell.targets.len(), 6);
+        let plan = Plan { routes: vec![route.clone(), Route::default()] };
+        let savings = removal_savings(&problem, &plan, 0);
+        assert_eq!(savings.len(), 6, "every target another robot may do");
+        assert!(savings.windows(2).all(|w| w[0].0 >= w[1].0), "most saved first");
+        for &(saved, t) in &savings {
+            let k = route.clusters.iter().position(|&c| c as usize == t).unwrap();
+            let mut without = route.clone();
+            without.clusters.remove(k);
+            without.nodes.remove(k);
+            let expected = tour_cost(&problem, 0, &route) - tour_cost(&problem, 0, &without);
+            assert!((saved - expected).abs() < 1e-9, "{} saves {saved}, not {expected}", cell.targets[t].id);
+        }
     }
 
     #[test]
