@@ -25,8 +25,9 @@ pub const DEPART_DISTANCES: [f64; 7] = [0.06, 0.10, 0.15, 0.20, 0.30, 0.45, 0.60
 /// Tilts (degrees) of the back-off axis from the approach axis, tried in this order
 /// when the chain along the axis itself is empty, each towards [`DEPART_AZIMUTHS`]
 /// directions about it. The tilted axis runs through the weld, and the gun turns with
-/// it: the tip stays on the axis it leaves along. 10° keeps a tip 60 mm back within
-/// 11 mm of the approach axis, inside the default 20 mm corridor.
+/// it: the tip stays on the axis it leaves along. At 10° the TCP 60 mm back is 10 mm
+/// off the approach axis; the segment check with the target's corridor decides whether
+/// the tip keeps clear of the part outside the corridor on the way.
 pub const DEPART_TILTS: [f64; 2] = [5.0, 10.0];
 
 /// Directions about the approach axis each tilt is tried towards, evenly spaced.
